@@ -1,0 +1,48 @@
+//! The `scanray` command line. With no arguments it writes the built-in demo image
+//! `scanray-demo.png`. Every failure prints one line, `scanray: error: ...`, exits non-zero,
+//! and leaves no partly written output file (outputs are written to a temporary file in the
+//! same folder and renamed into place).
+#![forbid(unsafe_code)]
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Exact, fast scan conversion and ray tracing.
+#[derive(Debug, Parser)]
+#[command(name = "scanray", version, about)]
+struct Args {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Draw the raster demo: midpoint lines at every angle and concentric circles.
+    RasterDemo(cli::raster_demo::RasterDemoArgs),
+    /// Render an SVG file with scanray's rasterizer.
+    Draw(cli::draw::DrawArgs),
+    /// Ray-trace a TOML scene (or the built-in demo scene).
+    Render(cli::render::RenderArgs),
+    /// Batch ray queries against a mesh: rays.npy (N×6 float32) in, hits.npy (N×4) out.
+    Rays(cli::rays::RaysArgs),
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let result = match args.command {
+        None => cli::default_demo(),
+        Some(Command::RasterDemo(a)) => cli::raster_demo::run(a),
+        Some(Command::Draw(a)) => cli::draw::run(a),
+        Some(Command::Render(a)) => cli::render::run(a),
+        Some(Command::Rays(a)) => cli::rays::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("scanray: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,2 @@
+//! `scanray-svg`: renders SVG files with scanray's rasterizer, parsed by usvg.
+#![forbid(unsafe_code)]

@@ -1,0 +1,1 @@
+//! Acceleration structures: bounding volume hierarchies over shapes and triangles.

@@ -22,4 +22,10 @@ pub trait Shape: Send + Sync + std::fmt::Debug {
 
     /// Surface data for a hit this shape returned for `ray`.
     fn surface(&self, ray: &Ray, hit: &Hit) -> Surface;
+
+    /// A per-primitive material (an index into `Scene::materials`) that overrides the
+    /// object's own, as for meshes whose faces carry MTL materials. `None` by default.
+    fn material(&self, _hit: &Hit) -> Option<usize> {
+        None
+    }
 }

@@ -17,7 +17,9 @@
 pub mod canvas;
 pub mod error;
 pub mod geom;
+pub mod span;
 
 pub use canvas::{Canvas, Rgba8};
 pub use error::RasterError;
 pub use geom::{Point, Rect};
+pub use span::Span;

@@ -18,8 +18,12 @@ pub mod canvas;
 pub mod error;
 pub mod geom;
 pub mod span;
+pub mod polygon;
 
 pub use canvas::{Canvas, Rgba8};
 pub use error::RasterError;
 pub use geom::{Point, Rect};
 pub use span::Span;
+pub use polygon::{
+    polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias, FillRule,
+};

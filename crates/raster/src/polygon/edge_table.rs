@@ -1,0 +1,262 @@
+//! Vertex snapping and the edge table (ET) of the scan-line fill.
+//!
+//! Algorithm: the classic edge table of Foley et al. (*Computer Graphics: Principles and
+//! Practice*, 2nd ed., §3.6 "Filling polygons") and Shirley et al. (*Fundamentals of
+//! Computer Graphics*, scan-line polygon fill): every non-horizontal edge is put into the
+//! bucket of the first scanline it covers, so that the sweep can merge each bucket into the
+//! active edge list when it reaches that scanline. Buckets are singly linked lists threaded
+//! through one `next` array (no allocation per bucket).
+//!
+//! Snapping: every vertex is first rounded to the 1/256-pixel grid with `f64::round` (ties
+//! away from zero); from then on all geometry is integer and exact. Invariants:
+//! - a snapped coordinate has magnitude at most [`MAX_SNAPPED`] (2^48), so that every product
+//!   of two coordinate differences fits in an `i128` with room to spare;
+//! - horizontal edges (equal snapped y) are dropped: they cover no scanline under the
+//!   half-open rule `min(a.y, b.y) <= y < max(a.y, b.y)`.
+
+use crate::RasterError;
+
+/// Subpixel grid: vertices are snapped to multiples of 1/256 pixel.
+pub const SUBPIXEL: i64 = 256;
+
+/// The largest snapped coordinate magnitude accepted (2^48 units, about 1.1e12 pixels).
+pub const MAX_SNAPPED: i64 = 1 << 48;
+
+/// A snapped vertex in 1/256-pixel units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SnappedPoint {
+    /// x in 1/256 pixel.
+    pub x: i64,
+    /// y in 1/256 pixel.
+    pub y: i64,
+}
+
+/// Snaps one coordinate to the 1/256 grid: `round(v·256)`, ties away from zero.
+///
+/// Errors: [`RasterError::NonFinite`] for NaN/∞, [`RasterError::OutOfRange`] beyond
+/// [`MAX_SNAPPED`] units.
+#[inline]
+pub fn snap(v: f64) -> Result<i64, RasterError> {
+    if !v.is_finite() {
+        return Err(RasterError::NonFinite("polygon vertex"));
+    }
+    // Multiplying by 256 is exact in binary floating point, so this is the rounding of v·256.
+    let s = (v * SUBPIXEL as f64).round();
+    if s.abs() > MAX_SNAPPED as f64 {
+        return Err(RasterError::OutOfRange(format!(
+            "polygon vertex coordinate {v} exceeds ±2^40 pixels"
+        )));
+    }
+    Ok(s as i64)
+}
+
+/// Snaps every vertex of every contour, checking all of them first (an error anywhere
+/// returns before any work is done).
+pub fn snap_contours(
+    contours: &[Vec<[f64; 2]>],
+    out: &mut Vec<Vec<SnappedPoint>>,
+) -> Result<(), RasterError> {
+    out.clear();
+    for c in contours {
+        let mut v = Vec::with_capacity(c.len());
+        for p in c {
+            v.push(SnappedPoint {
+                x: snap(p[0])?,
+                y: snap(p[1])?,
+            });
+        }
+        out.push(v);
+    }
+    Ok(())
+}
+
+/// A non-horizontal edge, stored top (smaller y) to bottom, with the winding of its
+/// original direction: +1 when it went down (b.y > a.y), −1 when it went up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Edge {
+    /// Upper endpoint (smaller y).
+    pub top: SnappedPoint,
+    /// Lower endpoint (larger y).
+    pub bot: SnappedPoint,
+    /// +1 or −1.
+    pub winding: i32,
+}
+
+impl Edge {
+    /// The edge a→b, or `None` when it is horizontal.
+    #[inline]
+    pub fn new(a: SnappedPoint, b: SnappedPoint) -> Option<Edge> {
+        use std::cmp::Ordering::*;
+        match a.y.cmp(&b.y) {
+            Equal => None,
+            Less => Some(Edge {
+                top: a,
+                bot: b,
+                winding: 1,
+            }),
+            Greater => Some(Edge {
+                top: b,
+                bot: a,
+                winding: -1,
+            }),
+        }
+    }
+
+    /// First scanline covered: the least integer y with `256·y >= top.y`.
+    #[inline]
+    pub fn first_row(&self) -> i64 {
+        div_ceil(self.top.y, SUBPIXEL)
+    }
+
+    /// Last scanline covered (inclusive): the greatest y with `256·y < bot.y`.
+    #[inline]
+    pub fn last_row(&self) -> i64 {
+        div_ceil(self.bot.y, SUBPIXEL) - 1
+    }
+}
+
+/// Calls `f` with every non-horizontal edge of every contour (each contour closed from its
+/// last vertex back to its first). Contours with fewer than 3 vertices are skipped: they
+/// enclose no area.
+pub fn for_each_edge(contours: &[Vec<SnappedPoint>], mut f: impl FnMut(Edge)) {
+    for c in contours {
+        if c.len() < 3 {
+            continue;
+        }
+        let mut prev = c[c.len() - 1];
+        for &p in c {
+            if let Some(e) = Edge::new(prev, p) {
+                f(e);
+            }
+            prev = p;
+        }
+    }
+}
+
+/// `ceil(a / b)` for `b > 0`.
+#[inline]
+pub fn div_ceil(a: i64, b: i64) -> i64 {
+    debug_assert!(b > 0);
+    -((-a).div_euclid(b))
+}
+
+/// `ceil(a / b)` for `b > 0`, in i128.
+#[inline]
+pub fn div_ceil_i128(a: i128, b: i128) -> i128 {
+    debug_assert!(b > 0);
+    -((-a).div_euclid(b))
+}
+
+/// Edge table: edges bucketed by their first scanline relative to a base row, as singly
+/// linked lists through `next` (Foley et al. §3.6).
+#[derive(Debug, Clone)]
+pub struct EdgeTable<E> {
+    /// The edges, in insertion order.
+    pub edges: Vec<E>,
+    /// Per edge, the next edge in the same bucket (`u32::MAX` ends a list).
+    pub next: Vec<u32>,
+    /// Per scanline (relative to `base`), the first edge of its bucket.
+    pub head: Vec<u32>,
+    /// The scanline of bucket 0.
+    pub base: i64,
+}
+
+impl<E> Default for EdgeTable<E> {
+    fn default() -> Self {
+        Self {
+            edges: Vec::new(),
+            next: Vec::new(),
+            head: Vec::new(),
+            base: 0,
+        }
+    }
+}
+
+/// End-of-list marker in [`EdgeTable`].
+pub const NIL: u32 = u32::MAX;
+
+impl<E> EdgeTable<E> {
+    /// Empties the table and sizes it for scanlines `base .. base + rows`, keeping the
+    /// allocations.
+    pub fn reset(&mut self, base: i64, rows: usize) {
+        self.edges.clear();
+        self.next.clear();
+        self.head.clear();
+        self.head.resize(rows, NIL);
+        self.base = base;
+    }
+
+    /// Adds an edge to the bucket of scanline `row` (which must lie in the table's range).
+    #[inline]
+    pub fn insert(&mut self, row: i64, e: E) {
+        let b = (row - self.base) as usize;
+        let id = self.edges.len() as u32;
+        self.edges.push(e);
+        self.next.push(self.head[b]);
+        self.head[b] = id;
+    }
+
+    /// The edges of the bucket for scanline `row` (relative index), newest first.
+    #[inline]
+    pub fn bucket(&self, rel_row: usize) -> BucketIter<'_, E> {
+        BucketIter {
+            table: self,
+            cur: self.head[rel_row],
+        }
+    }
+}
+
+/// Iterator over one bucket of an [`EdgeTable`].
+#[derive(Debug)]
+pub struct BucketIter<'a, E> {
+    table: &'a EdgeTable<E>,
+    cur: u32,
+}
+
+impl<'a, E> Iterator for BucketIter<'a, E> {
+    type Item = &'a E;
+    #[inline]
+    fn next(&mut self) -> Option<&'a E> {
+        if self.cur == NIL {
+            return None;
+        }
+        let i = self.cur as usize;
+        self.cur = self.table.next[i];
+        Some(&self.table.edges[i])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snapping_rounds_ties_away_from_zero() {
+        assert_eq!(snap(0.5 / 256.0).unwrap(), 1);
+        assert_eq!(snap(-0.5 / 256.0).unwrap(), -1);
+        assert_eq!(snap(1.5 / 256.0).unwrap(), 2);
+        assert_eq!(snap(0.49 / 256.0).unwrap(), 0);
+        assert_eq!(snap(1e9).unwrap(), 256_000_000_000);
+        assert!(matches!(snap(f64::NAN), Err(RasterError::NonFinite(_))));
+        assert!(matches!(
+            snap(f64::INFINITY),
+            Err(RasterError::NonFinite(_))
+        ));
+        assert!(matches!(snap(1e300), Err(RasterError::OutOfRange(_))));
+    }
+
+    #[test]
+    fn rows_are_half_open() {
+        let p = |x, y| SnappedPoint { x, y };
+        // From y = 0 (a pixel centre) to y = 2 (a pixel centre): rows 0 and 1.
+        let e = Edge::new(p(0, 512), p(0, 0)).unwrap();
+        assert_eq!((e.first_row(), e.last_row(), e.winding), (0, 1, -1));
+        // From y = 0.1 to y = 2.1: rows 1 and 2.
+        let e = Edge::new(p(0, 26), p(0, 538)).unwrap();
+        assert_eq!((e.first_row(), e.last_row(), e.winding), (1, 2, 1));
+        // Negative: from −1.5 to −0.5: row −1 only.
+        let e = Edge::new(p(0, -384), p(0, -128)).unwrap();
+        assert_eq!((e.first_row(), e.last_row()), (-1, -1));
+        assert!(Edge::new(p(0, 5), p(9, 5)).is_none());
+    }
+}

@@ -7,21 +7,84 @@
 //!   closest hit that returns only `t` and primitive data ([`Shape::intersect`]), and full
 //!   surface data ([`Shape::surface`]) computed for the winning hit alone.
 //!
+//! # The rendering contract
+//! Students compare their own ray tracers against this one, so the model is fixed here.
+//!
+//! **Camera** ([`camera`]). w = normalize(eye − look_at), u = normalize(up × w), v = w × u,
+//! h = tan(fov/2) (fov vertical), aspect = width/height. Pixel (i, j) has column i from the
+//! left and row j from the top; with sample offset (sx, sy) ∈ [0,1)²,
+//! a = (2(i+sx)/width − 1)·h·aspect, b = (1 − 2(j+sy)/height)·h, and the camera ray starts
+//! at the eye with direction normalize(a·u + b·v − w).
+//!
+//! **Pixels** ([`sample`]). A pixel is the mean of its samples. One sample sits at (½, ½);
+//! n = m² samples are an m × m jittered grid; other n are jittered n-rooks. The jitter comes
+//! from SplitMix64 seeded by (i, j, sample), so images are bit-identical for any thread count.
+//!
+//! **Shading** ([`shade`]). At the closest hit P (t > 0) with unit normal N flipped so that
+//! N·D < 0, V = −D and material (C, k_a, k_d, k_s, n, k_r, k_t, ior):
+//! I = k_a·C∘I_a + Σ_unshadowed [k_d·C∘I_L·max(0, N·L) + k_s·I_L·max(0, R·V)^n]
+//! + k_r·trace(reflect(D)) + k_t·trace(refract(D)), with R = 2(N·L)N − L and the specular
+//! term only where N·L > 0. Point lights (L = normalize(pos − P)) are shadowed by any hit on
+//! the open segment to them, directional lights (L = −normalize(direction)) by any hit;
+//! every object occludes. No distance falloff; a miss is the background. Reflection and
+//! refraction recurse while depth < max_depth (camera rays have depth 0; at depth =
+//! max_depth both terms are 0). Snell's law uses η = 1/ior entering (geometric normal · D < 0)
+//! and η = ior leaving; total internal reflection reflects.
+//!
+//! **Geometric normals**: outward for spheres and boxes; the given normal or (A, B, C) for
+//! planes; (b−a)×(c−a) for triangles; Newell's normal in vertex order for polygons.
+//!
+//! **Self-intersection** ([`robust`]). Secondary rays start at pbrt-v4's
+//! `OffsetRayOrigin(P, error bound of P, N_g, direction)`: no fixed epsilon, so a scene
+//! scaled by any factor renders the same image.
+//!
 //! # Modules
 //! - [`ray`]: [`Ray`], [`Hit`], [`Surface`].
 //! - [`aabb`]: axis-aligned bounds.
 //! - [`shape`]: the [`Shape`] trait, one primitive per file.
 //! - [`scene`]: the plain-data scene description that the renderer consumes.
+//! - [`world`]: scene intersection (closest hit and any hit) over the objects.
 //! - [`accel`]: bounding volume hierarchies.
+//! - [`camera`], [`sample`], [`shade`], [`render`]: the renderer.
+//! - [`robust`]: floating-point error bounds and the ray-origin offset.
+//!
+//! # Example
+//! ```
+//! use scanray_trace::scene::*;
+//! use scanray_trace::shape::Sphere;
+//! use scanray_trace::render::{render, RenderOptions};
+//! use scanray_trace::DVec3;
+//! use std::sync::Arc;
+//!
+//! let scene = Scene {
+//!     camera: Camera { eye: DVec3::new(0., 0., 5.), look_at: DVec3::ZERO, up: DVec3::Y, fov_deg: 45. },
+//!     image: ImageSettings { width: 8, height: 6, samples: 1, max_depth: 5 },
+//!     world: World { background: DVec3::ZERO, ambient: DVec3::ONE },
+//!     materials: vec![Material::with_color(DVec3::new(1., 0., 0.))],
+//!     lights: vec![Light::Point { position: DVec3::new(0., 0., 5.), color: DVec3::ONE }],
+//!     objects: vec![Object { shape: Arc::new(Sphere::new(DVec3::ZERO, 1.).unwrap()), material: 0 }],
+//! };
+//! let image = render(&scene, &RenderOptions::default()).unwrap();
+//! assert_eq!(image.pixels.len(), 48);
+//! assert_eq!(image.get(0, 0), Some([0.0, 0.0, 0.0])); // background
+//! ```
 #![forbid(unsafe_code)]
 
 pub mod aabb;
 pub mod accel;
+pub mod camera;
+pub mod error;
 pub mod ray;
+pub mod render;
+pub mod robust;
+pub mod sample;
 pub mod scene;
+pub mod shade;
 pub mod shape;
+pub mod world;
 
 pub use aabb::Aabb;
+pub use error::TraceError;
 pub use glam::DVec3;
 pub use ray::{Hit, Ray, Surface};
-pub use shape::Shape;
+pub use shape::{Shape, ShapeError};

@@ -1,0 +1,283 @@
+//! [`Accel`]: the triangle-mesh ray query engine.
+//!
+//! Build: primitive boxes (in parallel) → binned SAH binary tree ([`super::build`]) →
+//! collapse to the four-wide BVH ([`super::bvh4`]), triangles copied into traversal-order
+//! [`super::triangle::Tri4`] packets. Queries: closest hit ([`Accel::intersect1`]) and
+//! any hit ([`Accel::occluded1`]), and their batch forms over slices of rays, serial or on
+//! rayon's pool. Each ray is traced independently, so batch results are identical for
+//! every thread count.
+
+use super::binary::BinaryBvh;
+use super::build::{build, tree_stats, BuildParams, Box3, PrimRef, TreeStats};
+use super::bvh4::{leaf_range, Bvh4, LEAF};
+use super::simd::Scalar4;
+use super::{Hit32, Ray32};
+use glam::{Vec3A, Vec4};
+use rayon::prelude::*;
+use std::fmt;
+
+/// Why a mesh cannot be built.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum AccelError {
+    /// A vertex has a NaN or infinite coordinate.
+    NonFiniteVertex(usize),
+    /// A triangle names a vertex that does not exist.
+    IndexOutOfRange {
+        /// Triangle index.
+        triangle: usize,
+        /// The bad vertex index.
+        index: u32,
+    },
+    /// More triangles than the node encoding allows (2²⁷ packets).
+    TooLarge,
+    /// The thread pool could not be created.
+    ThreadPool(String),
+}
+
+impl fmt::Display for AccelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AccelError::NonFiniteVertex(i) => write!(f, "vertex {i} is not finite"),
+            AccelError::IndexOutOfRange { triangle, index } => {
+                write!(f, "triangle {triangle} uses vertex {index}, which does not exist")
+            }
+            AccelError::TooLarge => write!(f, "mesh too large for the BVH node encoding"),
+            AccelError::ThreadPool(e) => write!(f, "thread pool: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for AccelError {}
+
+/// Build options.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BuildOptions {
+    /// SAH parameters.
+    pub params: BuildParams,
+    /// Also keep the flattened binary BVH ([`Accel::intersect1_binary`]).
+    pub keep_binary: bool,
+    /// Compute [`AccelStats`].
+    pub stats: bool,
+}
+
+/// Build statistics.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AccelStats {
+    /// Triangles.
+    pub triangles: usize,
+    /// The binary SAH tree.
+    pub binary: TreeStats,
+    /// Four-wide nodes.
+    pub wide_nodes: usize,
+    /// Four-wide leaves.
+    pub wide_leaves: usize,
+    /// Triangle packets.
+    pub packets: usize,
+    /// Mean filled lanes per packet.
+    pub packet_fill: f64,
+    /// SAH cost of the wide tree (unit node and packet costs, relative to the root area).
+    pub wide_sah_cost: f64,
+}
+
+impl fmt::Display for AccelStats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let b = &self.binary;
+        writeln!(f, "triangles: {}", self.triangles)?;
+        writeln!(
+            f,
+            "binary SAH tree: {} inner, {} leaves, depth {}, max leaf {}, SAH cost {:.3}",
+            b.inner, b.leaves, b.max_depth, b.max_leaf, b.sah_cost
+        )?;
+        write!(
+            f,
+            "BVH4: {} nodes, {} leaves, {} packets ({:.2} triangles each), SAH cost {:.3}",
+            self.wide_nodes, self.wide_leaves, self.packets, self.packet_fill, self.wide_sah_cost
+        )
+    }
+}
+
+/// A triangle mesh with its BVH, ready for ray queries.
+#[derive(Debug, Clone, Default)]
+pub struct Accel {
+    wide: Bvh4,
+    binary: Option<BinaryBvh>,
+    bounds: Option<Box3>,
+    stats: Option<AccelStats>,
+}
+
+impl Accel {
+    /// Builds with default options.
+    pub fn build(positions: &[[f32; 3]], indices: &[[u32; 3]]) -> Result<Self, AccelError> {
+        Self::build_with(positions, indices, BuildOptions::default())
+    }
+
+    /// Builds the BVH over triangles `indices` of `positions` (triangle i has id i).
+    pub fn build_with(
+        positions: &[[f32; 3]],
+        indices: &[[u32; 3]],
+        opts: BuildOptions,
+    ) -> Result<Self, AccelError> {
+        if let Some(i) = positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            return Err(AccelError::NonFiniteVertex(i));
+        }
+        let nv = positions.len();
+        for (t, tri) in indices.iter().enumerate() {
+            if let Some(&index) = tri.iter().find(|&&k| k as usize >= nv) {
+                return Err(AccelError::IndexOutOfRange { triangle: t, index });
+            }
+        }
+        if indices.len() >= (1usize << 27) {
+            return Err(AccelError::TooLarge);
+        }
+        let corners = |i: usize| {
+            let [a, b, c] = indices[i];
+            [positions[a as usize], positions[b as usize], positions[c as usize]]
+        };
+        let prims: Vec<PrimRef> = (0..indices.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|i| {
+                let [a, b, c] = corners(i).map(Vec3A::from);
+                PrimRef { bounds: Box3 { min: a.min(b).min(c), max: a.max(b).max(c) }, index: i as u32 }
+            })
+            .collect();
+        let tree = build(prims, opts.params);
+        let Some(root) = tree.root.as_ref() else { return Ok(Accel::default()) };
+        let tri = |k: usize| {
+            let id = tree.order[k];
+            (corners(id as usize), id)
+        };
+        let wide = Bvh4::collapse(root, &tri);
+        let binary = opts.keep_binary.then(|| BinaryBvh::flatten(root, tree.order.len(), &tri));
+        let bounds = Some(root.bounds());
+        let stats = opts.stats.then(|| {
+            let mut s = AccelStats {
+                triangles: indices.len(),
+                binary: tree_stats(root, &opts.params),
+                wide_nodes: wide.nodes.len(),
+                packets: wide.tris.len(),
+                ..Default::default()
+            };
+            let filled: u32 = wide.tris.iter().map(|p| p.valid.count_ones()).sum();
+            s.packet_fill = f64::from(filled) / s.packets.max(1) as f64;
+            let area = |min: [f32; 3], max: [f32; 3]| {
+                let d = [0, 1, 2].map(|a| f64::from(max[a] - min[a]).max(0.0));
+                d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
+            };
+            let rb = root.bounds();
+            let root_area = area(rb.min.to_array(), rb.max.to_array()).max(f64::MIN_POSITIVE);
+            let mut cost = if wide.nodes.is_empty() { 0.0 } else { 1.0 };
+            for n in &wide.nodes {
+                for lane in 0..4 {
+                    let r = n.child[lane];
+                    if n.b[0][lane] > n.b[3][lane] {
+                        continue;
+                    }
+                    let a = area(
+                        [n.b[0][lane], n.b[1][lane], n.b[2][lane]],
+                        [n.b[3][lane], n.b[4][lane], n.b[5][lane]],
+                    ) / root_area;
+                    if r & LEAF != 0 {
+                        s.wide_leaves += 1;
+                        cost += a * leaf_range(r).len() as f64;
+                    } else {
+                        cost += a;
+                    }
+                }
+            }
+            if wide.nodes.is_empty() {
+                s.wide_leaves = 1;
+                cost = wide.tris.len() as f64;
+            }
+            s.wide_sah_cost = cost;
+            s
+        });
+        Ok(Accel { wide, binary, bounds, stats })
+    }
+
+    /// Statistics, when built with [`BuildOptions::stats`].
+    pub fn stats(&self) -> Option<&AccelStats> {
+        self.stats.as_ref()
+    }
+
+    /// Bounds of all triangles (`None` for an empty mesh).
+    pub fn bounds(&self) -> Option<([f32; 3], [f32; 3])> {
+        self.bounds.map(|b| (b.min.to_array(), b.max.to_array()))
+    }
+
+    /// Closest hit of one ray (SIMD node and triangle tests).
+    #[inline]
+    pub fn intersect1(&self, ray: &Ray32) -> Hit32 {
+        self.wide.intersect::<Vec4>(ray)
+    }
+
+    /// Closest hit of one ray through the scalar fallback of the same wide traversal.
+    pub fn intersect1_scalar(&self, ray: &Ray32) -> Hit32 {
+        self.wide.intersect::<Scalar4>(ray)
+    }
+
+    /// Closest hit through the binary BVH (`None` unless built with `keep_binary`).
+    pub fn intersect1_binary(&self, ray: &Ray32) -> Option<Hit32> {
+        self.binary.as_ref().map(|b| b.traverse(ray, false))
+    }
+
+    /// Any-hit through the binary BVH (`None` unless built with `keep_binary`).
+    pub fn occluded1_binary(&self, ray: &Ray32) -> Option<bool> {
+        self.binary.as_ref().map(|b| b.traverse(ray, true).is_hit())
+    }
+
+    /// True when the ray hits any triangle in `(t_min, t_max)`.
+    #[inline]
+    pub fn occluded1(&self, ray: &Ray32) -> bool {
+        self.wide.occluded::<Vec4>(ray)
+    }
+
+    /// [`Accel::occluded1`] through the scalar fallback.
+    pub fn occluded1_scalar(&self, ray: &Ray32) -> bool {
+        self.wide.occluded::<Scalar4>(ray)
+    }
+
+    /// Closest hits of a batch, on the current rayon pool (all its threads).
+    pub fn intersect(&self, rays: &[Ray32]) -> Vec<Hit32> {
+        rays.par_iter().with_min_len(512).map(|r| self.intersect1(r)).collect()
+    }
+
+    /// Occlusion of a batch, on the current rayon pool.
+    pub fn occluded(&self, rays: &[Ray32]) -> Vec<bool> {
+        rays.par_iter().with_min_len(512).map(|r| self.occluded1(r)).collect()
+    }
+
+    /// Closest hits of a batch on the calling thread.
+    pub fn intersect_serial(&self, rays: &[Ray32]) -> Vec<Hit32> {
+        rays.iter().map(|r| self.intersect1(r)).collect()
+    }
+
+    /// Occlusion of a batch on the calling thread.
+    pub fn occluded_serial(&self, rays: &[Ray32]) -> Vec<bool> {
+        rays.iter().map(|r| self.occluded1(r)).collect()
+    }
+
+    /// Closest hits on a pool of `threads` threads (1 = the calling thread).
+    pub fn intersect_threads(&self, rays: &[Ray32], threads: usize) -> Result<Vec<Hit32>, AccelError> {
+        if threads <= 1 {
+            return Ok(self.intersect_serial(rays));
+        }
+        Ok(pool(threads)?.install(|| self.intersect(rays)))
+    }
+
+    /// Occlusion on a pool of `threads` threads (1 = the calling thread).
+    pub fn occluded_threads(&self, rays: &[Ray32], threads: usize) -> Result<Vec<bool>, AccelError> {
+        if threads <= 1 {
+            return Ok(self.occluded_serial(rays));
+        }
+        Ok(pool(threads)?.install(|| self.occluded(rays)))
+    }
+}
+
+/// A rayon pool of `threads` threads.
+pub fn pool(threads: usize) -> Result<rayon::ThreadPool, AccelError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| AccelError::ThreadPool(e.to_string()))
+}

@@ -1,0 +1,208 @@
+//! Watertight ray/triangle intersection (Woop, Benthin, Wald 2013, "Watertight
+//! Ray/Triangle Intersection", JCGT 2(1)), in f32 with an f64 fallback.
+//!
+//! The ray is made the +z axis of a sheared frame (largest direction component becomes z,
+//! the other two are sheared away); the three 2D edge functions `U, V, W` of the projected
+//! triangle decide the hit. Shared edges are evaluated from the same transformed vertices,
+//! so a neighbouring triangle sees exactly `−U`: a ray can never slip between two
+//! triangles. When an edge function is exactly 0 in f32 it is recomputed in f64, where the
+//! products of f32 values are exact, so its sign is the exact sign (Woop et al. §3.3).
+//!
+//! The same arithmetic runs four triangles at a time in [`Tri4::intersect`] (generic over
+//! [`Lanes`]); lanes needing the f64 fallback go through the scalar [`intersect_triangle`].
+//! Barycentrics follow Embree: the hit is `(1−u−v)·a + u·b + v·c`.
+
+use super::simd::Lanes;
+
+/// Per-ray constants of the watertight test.
+#[derive(Debug, Clone, Copy)]
+pub struct RayPre {
+    /// Origin.
+    pub org: [f32; 3],
+    /// Axis permutation: `kz` is the largest |dir| component.
+    pub k: [usize; 3],
+    /// Shear `(dir[kx]/dir[kz], dir[ky]/dir[kz], 1/dir[kz])`.
+    pub s: [f32; 3],
+}
+
+impl RayPre {
+    /// Precomputes for a ray with a finite, non-zero direction.
+    pub fn new(org: [f32; 3], dir: [f32; 3]) -> Self {
+        let a = dir.map(f32::abs);
+        let kz = if a[0] >= a[1] && a[0] >= a[2] {
+            0
+        } else if a[1] >= a[2] {
+            1
+        } else {
+            2
+        };
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        if dir[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        Self {
+            org,
+            k: [kx, ky, kz],
+            s: [dir[kx] / dir[kz], dir[ky] / dir[kz], 1.0 / dir[kz]],
+        }
+    }
+
+    /// A vertex in the sheared frame: `(x, y)` and the unsheared z (still to scale by `s[2]`).
+    #[inline(always)]
+    fn project(&self, p: [f32; 3]) -> [f32; 3] {
+        let [kx, ky, kz] = self.k;
+        let z = p[kz] - self.org[kz];
+        [
+            (p[kx] - self.org[kx]) - self.s[0] * z,
+            (p[ky] - self.org[ky]) - self.s[1] * z,
+            z,
+        ]
+    }
+}
+
+/// The closest-hit record of a kernel: `t`, barycentrics `u, v` (weights of b and c).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriHit {
+    /// Ray parameter.
+    pub t: f32,
+    /// Weight of the second vertex.
+    pub u: f32,
+    /// Weight of the third vertex.
+    pub v: f32,
+}
+
+/// Edge functions `(U, V, W)` from projected vertices, f64 when any is zero in f32.
+#[inline(always)]
+fn edges(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> (f32, f32, f32) {
+    let mut u = c[0] * b[1] - c[1] * b[0];
+    let mut v = a[0] * c[1] - a[1] * c[0];
+    let mut w = b[0] * a[1] - b[1] * a[0];
+    if u == 0.0 || v == 0.0 || w == 0.0 {
+        let d = |p: [f32; 3]| [f64::from(p[0]), f64::from(p[1])];
+        let (a, b, c) = (d(a), d(b), d(c));
+        u = (c[0] * b[1] - c[1] * b[0]) as f32;
+        v = (a[0] * c[1] - a[1] * c[0]) as f32;
+        w = (b[0] * a[1] - b[1] * a[0]) as f32;
+    }
+    (u, v, w)
+}
+
+/// The watertight test of one triangle: the hit with `t_min < t < t_max`, if any.
+#[inline]
+pub fn intersect_triangle(
+    pre: &RayPre,
+    a: [f32; 3],
+    b: [f32; 3],
+    c: [f32; 3],
+    t_min: f32,
+    t_max: f32,
+) -> Option<TriHit> {
+    let (pa, pb, pc) = (pre.project(a), pre.project(b), pre.project(c));
+    let (u, v, w) = edges(pa, pb, pc);
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == 0.0 {
+        return None;
+    }
+    let sz = pre.s[2];
+    let tt = u * (sz * pa[2]) + v * (sz * pb[2]) + w * (sz * pc[2]);
+    let t = tt / det;
+    if !(t > t_min && t < t_max) {
+        return None;
+    }
+    Some(TriHit { t, u: v / det, v: w / det })
+}
+
+/// Four triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids.
+/// Unused lanes repeat lane 0 and carry `prim = u32::MAX`; `valid` masks them out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(32))]
+pub struct Tri4 {
+    /// Vertex coordinates.
+    pub v: [[[f32; 4]; 3]; 3],
+    /// Primitive ids (`u32::MAX` in unused lanes).
+    pub prim: [u32; 4],
+    /// Bit `i` set when lane `i` holds a triangle.
+    pub valid: u32,
+}
+
+impl Tri4 {
+    /// Packs up to four triangles.
+    pub fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
+        debug_assert!(!tris.is_empty() && tris.len() <= 4);
+        let mut t = Tri4 { v: [[[0.0; 4]; 3]; 3], prim: [u32::MAX; 4], valid: 0 };
+        for lane in 0..4 {
+            let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
+            for (vi, p) in tri.iter().enumerate() {
+                for axis in 0..3 {
+                    t.v[vi][axis][lane] = p[axis];
+                }
+            }
+            if lane < tris.len() {
+                t.prim[lane] = prim;
+                t.valid |= 1 << lane;
+            }
+        }
+        t
+    }
+
+    /// Vertex `vi` of lane `lane`.
+    #[inline]
+    pub fn vertex(&self, lane: usize, vi: usize) -> [f32; 3] {
+        [self.v[vi][0][lane], self.v[vi][1][lane], self.v[vi][2][lane]]
+    }
+
+    /// Bit mask of lanes hit with `t_min < t < t_max`, and the lanes' `t, u, v`.
+    #[inline(always)]
+    pub fn intersect<L: Lanes>(&self, pre: &RayPre, t_min: f32, t_max: f32) -> (u32, [f32; 4], [f32; 4], [f32; 4]) {
+        let [kx, ky, kz] = pre.k;
+        let (ox, oy, oz) = (L::splat(pre.org[kx]), L::splat(pre.org[ky]), L::splat(pre.org[kz]));
+        let (sx, sy, sz) = (L::splat(pre.s[0]), L::splat(pre.s[1]), L::splat(pre.s[2]));
+        let proj = |vi: usize| {
+            let z = L::load(&self.v[vi][kz]).sub(oz);
+            (
+                L::load(&self.v[vi][kx]).sub(ox).sub(sx.mul(z)),
+                L::load(&self.v[vi][ky]).sub(oy).sub(sy.mul(z)),
+                z,
+            )
+        };
+        let (ax, ay, az) = proj(0);
+        let (bx, by, bz) = proj(1);
+        let (cx, cy, cz) = proj(2);
+        let u = cx.mul(by).sub(cy.mul(bx));
+        let v = ax.mul(cy).sub(ay.mul(cx));
+        let w = bx.mul(ay).sub(by.mul(ax));
+        let zero = L::splat(0.0);
+        let needs_f64 = (u.eq(zero) | v.eq(zero) | w.eq(zero)) & self.valid;
+        let neg = u.lt(zero) | v.lt(zero) | w.lt(zero);
+        let pos = zero.lt(u) | zero.lt(v) | zero.lt(w);
+        let det = u.add(v).add(w);
+        let tt = u.mul(sz.mul(az)).add(v.mul(sz.mul(bz))).add(w.mul(sz.mul(cz)));
+        let t = tt.div(det);
+        let in_range = L::splat(t_min).lt(t) & t.lt(L::splat(t_max));
+        let mut mask = self.valid & !(neg & pos) & !det.eq(zero) & in_range & !needs_f64;
+        let (mut ts, mut us, mut vs) = (t.store(), v.div(det).store(), w.div(det).store());
+        if needs_f64 != 0 {
+            for lane in 0..4 {
+                if needs_f64 & (1 << lane) != 0 {
+                    let hit = intersect_triangle(
+                        pre,
+                        self.vertex(lane, 0),
+                        self.vertex(lane, 1),
+                        self.vertex(lane, 2),
+                        t_min,
+                        t_max,
+                    );
+                    if let Some(h) = hit {
+                        mask |= 1 << lane;
+                        (ts[lane], us[lane], vs[lane]) = (h.t, h.u, h.v);
+                    }
+                }
+            }
+        }
+        (mask, ts, us, vs)
+    }
+}

@@ -1,0 +1,233 @@
+//! The parallel, deterministic renderer: tiles over rayon, one pixel = the mean of its
+//! samples.
+//!
+//! The image is cut into [`TILE_SIZE`]² tiles rendered in parallel (on rayon's global pool,
+//! or on a local pool of `threads` threads). Each pixel depends only on the scene and its
+//! own (i, j) — its sample offsets come from [`crate::sample::SamplePattern`], seeded per
+//! pixel, and its samples are summed in order in `f64` — so the image is bit-identical for
+//! any thread count and tile schedule.
+
+use crate::camera::CameraFrame;
+pub use crate::error::{TraceError, MAX_PIXELS};
+use crate::sample::SamplePattern;
+use crate::scene::{Light, Scene};
+use crate::shade::Tracer;
+use rayon::prelude::*;
+use std::fmt;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+/// Tile edge length in pixels.
+pub const TILE_SIZE: u32 = 16;
+
+/// A progress callback: (tiles done, tiles in total).
+pub type ProgressFn = Arc<dyn Fn(u64, u64) + Send + Sync>;
+
+/// How to run a render.
+#[derive(Clone, Default)]
+pub struct RenderOptions {
+    /// Worker threads; `None` uses rayon's global pool (all cores).
+    pub threads: Option<usize>,
+    /// Called after every finished tile with (tiles done, total tiles), from worker threads.
+    pub progress: Option<ProgressFn>,
+}
+
+impl fmt::Debug for RenderOptions {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("RenderOptions")
+            .field("threads", &self.threads)
+            .field("progress", &self.progress.as_ref().map(|_| "Fn"))
+            .finish()
+    }
+}
+
+/// Counters of a render.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Rays cast: camera, shadow, reflection and refraction rays.
+    pub rays: u64,
+}
+
+/// A rendered image: linear, unclamped RGB, row-major from the top row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height` pixels, row j at `j·width`.
+    pub pixels: Vec<[f32; 3]>,
+    /// What the render cost.
+    pub stats: RenderStats,
+}
+
+impl Image {
+    /// An image from its pixels (`pixels.len()` should be `width × height`), zero stats.
+    pub fn new(width: u32, height: u32, pixels: Vec<[f32; 3]>) -> Self {
+        Self {
+            width,
+            height,
+            pixels,
+            stats: RenderStats::default(),
+        }
+    }
+
+    /// The pixel at column `i`, row `j` (from the top), if inside.
+    pub fn get(&self, i: u32, j: u32) -> Option<[f32; 3]> {
+        if i < self.width && j < self.height {
+            self.pixels
+                .get(j as usize * self.width as usize + i as usize)
+                .copied()
+        } else {
+            None
+        }
+    }
+}
+
+/// Checks what the renderer needs beyond what the shape constructors check.
+pub fn validate(scene: &Scene) -> Result<(), TraceError> {
+    let im = &scene.image;
+    if im.width == 0 || im.height == 0 {
+        return Err(TraceError::ZeroImageSize);
+    }
+    let pixels = im.width as u64 * im.height as u64;
+    if pixels > MAX_PIXELS {
+        return Err(TraceError::TooManyPixels {
+            pixels,
+            limit: MAX_PIXELS,
+        });
+    }
+    if im.samples == 0 {
+        return Err(TraceError::ZeroSamples);
+    }
+    CameraFrame::new(&scene.camera, im.width, im.height)?;
+    if !(scene.world.background.is_finite() && scene.world.ambient.is_finite()) {
+        return Err(TraceError::NonFinite(
+            "the world background or ambient light",
+        ));
+    }
+    for m in &scene.materials {
+        let ok = m.color.is_finite()
+            && [
+                m.ambient,
+                m.diffuse,
+                m.specular,
+                m.shininess,
+                m.reflect,
+                m.transmit,
+                m.ior,
+            ]
+            .iter()
+            .all(|x| x.is_finite());
+        if !ok {
+            return Err(TraceError::NonFinite("a material coefficient"));
+        }
+    }
+    for (k, o) in scene.objects.iter().enumerate() {
+        if o.material >= scene.materials.len() {
+            return Err(TraceError::MissingMaterial {
+                object: k,
+                material: o.material,
+            });
+        }
+    }
+    for (k, l) in scene.lights.iter().enumerate() {
+        let ok = match *l {
+            Light::Point { position, color } => position.is_finite() && color.is_finite(),
+            Light::Directional { direction, color } => {
+                direction.is_finite() && color.is_finite() && direction.try_normalize().is_some()
+            }
+        };
+        if !ok {
+            return Err(TraceError::BadLight { light: k });
+        }
+    }
+    Ok(())
+}
+
+/// Renders `scene` by the shading contract ([`crate::shade`]) and sample pattern
+/// ([`crate::sample`]).
+pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Image, TraceError> {
+    validate(scene)?;
+    match opts.threads {
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| TraceError::ThreadPool(e.to_string()))?;
+            pool.install(|| render_tiles(scene, opts))
+        }
+        None => render_tiles(scene, opts),
+    }
+}
+
+fn render_tiles(scene: &Scene, opts: &RenderOptions) -> Result<Image, TraceError> {
+    let (width, height) = (scene.image.width, scene.image.height);
+    let frame = CameraFrame::new(&scene.camera, width, height)?;
+    let pattern = SamplePattern::new(scene.image.samples);
+    let tracer = Tracer::new(scene);
+    let tiles_x = width.div_ceil(TILE_SIZE);
+    let tiles_y = height.div_ceil(TILE_SIZE);
+    let total = tiles_x as u64 * tiles_y as u64;
+    let done = AtomicU64::new(0);
+    let tiles: Vec<(Vec<[f32; 3]>, u64)> = (0..total)
+        .into_par_iter()
+        .map(|t| {
+            let x0 = (t % tiles_x as u64) as u32 * TILE_SIZE;
+            let y0 = (t / tiles_x as u64) as u32 * TILE_SIZE;
+            let x1 = (x0 + TILE_SIZE).min(width);
+            let y1 = (y0 + TILE_SIZE).min(height);
+            let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+            let mut rays = 0u64;
+            for j in y0..y1 {
+                for i in x0..x1 {
+                    out.push(render_pixel(&tracer, &frame, &pattern, i, j, &mut rays));
+                }
+            }
+            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(cb) = &opts.progress {
+                cb(n, total);
+            }
+            (out, rays)
+        })
+        .collect();
+
+    let mut pixels = vec![[0.0f32; 3]; width as usize * height as usize];
+    let mut rays = 0;
+    for (t, (tile, r)) in tiles.into_iter().enumerate() {
+        rays += r;
+        let x0 = (t as u64 % tiles_x as u64) as u32 * TILE_SIZE;
+        let y0 = (t as u64 / tiles_x as u64) as u32 * TILE_SIZE;
+        let tw = ((x0 + TILE_SIZE).min(width) - x0) as usize;
+        for (row, chunk) in tile.chunks(tw).enumerate() {
+            let start = (y0 as usize + row) * width as usize + x0 as usize;
+            pixels[start..start + tw].copy_from_slice(chunk);
+        }
+    }
+    Ok(Image {
+        width,
+        height,
+        pixels,
+        stats: RenderStats { rays },
+    })
+}
+
+/// The mean of pixel (i, j)'s samples, in linear RGB.
+#[inline]
+pub fn render_pixel(
+    tracer: &Tracer<'_>,
+    frame: &CameraFrame,
+    pattern: &SamplePattern,
+    i: u32,
+    j: u32,
+    rays: &mut u64,
+) -> [f32; 3] {
+    let n = pattern.count();
+    let mut sum = glam::DVec3::ZERO;
+    for s in 0..n {
+        let (sx, sy) = pattern.offset(i, j, s);
+        sum += tracer.trace(&frame.ray(i, j, sx, sy), 0, rays);
+    }
+    let c = sum / n as f64;
+    [c.x as f32, c.y as f32, c.z as f32]
+}

@@ -1,0 +1,105 @@
+//! Floating-point robustness tools: rounding-error bounds, adjacent floats, an exact-sign
+//! difference of products, and the self-intersection offset for secondary rays.
+//!
+//! - [`gamma`]`(n)` is Higham's bound γₙ = nε/(1 − nε) with ε = 2⁻⁵³ (unit roundoff): a sum or
+//!   product of n rounded operations has relative error at most γₙ (pbrt-v4 §6.8.1).
+//! - [`diff_of_products`] is Kahan's FMA algorithm for `a·b − c·d`; its result is within 2 ulp
+//!   of the exact value, so its sign is exact (and it is exactly 0 only when the exact value
+//!   is), barring underflow. The watertight triangle test uses it as its higher-precision
+//!   fallback (Woop, Benthin and Wald 2013, §3.3).
+//! - [`offset_ray_origin`] is pbrt-v4's `OffsetRayOrigin` (§6.8.6): push a hit point along the
+//!   geometric normal by the projection of its per-axis error bound, then round away from the
+//!   surface, so that the new origin lies strictly on the side of the surface the ray leaves
+//!   towards. Offsets are of the order of 1e-15 of the coordinates, so they scale with the scene.
+
+use glam::DVec3;
+
+/// Unit roundoff of `f64`: half an ulp of 1.
+pub const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
+
+/// γₙ = nε/(1 − nε), the relative error bound of `n` chained rounded operations.
+#[inline]
+pub const fn gamma(n: u32) -> f64 {
+    let ne = n as f64 * UNIT_ROUNDOFF;
+    ne / (1.0 - ne)
+}
+
+/// The smallest `f64` greater than `x` (`x` itself for +∞ and NaN).
+#[inline]
+pub fn next_float_up(x: f64) -> f64 {
+    if x.is_infinite() && x > 0.0 || x.is_nan() {
+        return x;
+    }
+    let x = if x == 0.0 { 0.0 } else { x }; // −0 → +0
+    let bits = x.to_bits();
+    let bits = if x >= 0.0 { bits + 1 } else { bits - 1 };
+    f64::from_bits(bits)
+}
+
+/// The largest `f64` less than `x` (`x` itself for −∞ and NaN).
+#[inline]
+pub fn next_float_down(x: f64) -> f64 {
+    if x.is_infinite() && x < 0.0 || x.is_nan() {
+        return x;
+    }
+    let x = if x == 0.0 { -0.0 } else { x }; // +0 → −0
+    let bits = x.to_bits();
+    let bits = if x > 0.0 { bits - 1 } else { bits + 1 };
+    f64::from_bits(bits)
+}
+
+/// `a·b − c·d` by Kahan's algorithm with fused multiply-adds: at most 2 ulp from the exact
+/// value, hence exact in sign (Jeannerod, Louvet and Muller 2013).
+#[inline]
+pub fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let cd = c * d;
+    let err = (-c).mul_add(d, cd); // cd − c·d exactly
+    let dop = a.mul_add(b, -cd);
+    dop + err
+}
+
+/// pbrt-v4's `OffsetRayOrigin`: the origin for a ray leaving the surface point `p` (with
+/// per-axis absolute error bound `p_error` and geometric normal `n`, unit length) in
+/// direction `w`. The result lies on the side of the surface that `w` points into, farther
+/// from it than the error in `p`.
+#[inline]
+pub fn offset_ray_origin(p: DVec3, p_error: DVec3, n: DVec3, w: DVec3) -> DVec3 {
+    let d = n.abs().dot(p_error);
+    let mut offset = n * d;
+    if w.dot(n) < 0.0 {
+        offset = -offset;
+    }
+    let mut po = p + offset;
+    for k in 0..3 {
+        if offset[k] > 0.0 {
+            po[k] = next_float_up(po[k]);
+        } else if offset[k] < 0.0 {
+            po[k] = next_float_down(po[k]);
+        }
+    }
+    po
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn adjacent_floats() {
+        assert_eq!(next_float_up(1.0), 1.0 + f64::EPSILON);
+        assert_eq!(next_float_down(1.0), 1.0 - f64::EPSILON / 2.0);
+        assert_eq!(next_float_up(-0.0), f64::from_bits(1));
+        assert_eq!(next_float_down(0.0), -f64::from_bits(1));
+        assert!(next_float_up(-1.0) > -1.0);
+        assert!(next_float_down(-1.0) < -1.0);
+    }
+
+    #[test]
+    fn kahan_sign_is_exact() {
+        // (1+ε)(1−ε) − 1 = −ε² exactly; the naive product rounds it to 0.
+        let e = f64::EPSILON;
+        assert_eq!((1.0 + e) * (1.0 - e) - 1.0, 0.0);
+        assert!(diff_of_products(1.0 + e, 1.0 - e, 1.0, 1.0) < 0.0);
+        assert_eq!(diff_of_products(3.0, 5.0, 5.0, 3.0), 0.0);
+    }
+}

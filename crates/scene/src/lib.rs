@@ -1,4 +1,22 @@
 //! `scanray-scene`: reads TOML scene files into [`scanray_trace::scene::Scene`].
 //!
-//! Every error reads `file:line:column: message`.
+//! The format is documented key by key in `docs/render.md`. Every error is a
+//! [`SceneError`] whose `Display` is one line, `file:line:column: message`, pointing at the
+//! key or value at fault (a missing key points at its table). Invalid input never panics.
+//!
+//! - [`node`]: the TOML text as a tree in which every key and value keeps its span.
+//! - [`reader`]: typed, located reading of one table.
+//! - [`parse`]: the sections (`camera`, `image`, `world`, `materials`, `lights`).
+//! - [`objects`]: `[[objects]]`, one match arm per type.
+//! - [`demo`]: the built-in demo scene.
 #![forbid(unsafe_code)]
+
+pub mod demo;
+pub mod error;
+pub mod node;
+pub mod objects;
+pub mod parse;
+pub mod reader;
+
+pub use error::SceneError;
+pub use parse::{check_image, load_scene, parse_scene, MAX_DEPTH, MAX_PIXELS, MAX_SAMPLES};

@@ -1,0 +1,271 @@
+//! The scene file: TOML → [`Scene`].
+//!
+//! One serde pass reads the text into a spanned [`Node`] tree (so unknown keys, missing
+//! keys and bad values are located exactly), then each section is read by hand with
+//! [`TableReader`]. Defaults are those of the scene-file contract (see `docs/render.md`):
+//! `[image]` samples 1, max_depth 5; `[world]` background black, ambient `[1, 1, 1]`;
+//! materials ambient 0.1, diffuse 0.6, specular 0, shininess 40, reflect 0, transmit 0,
+//! ior 1 (POV-Ray's finish defaults). The camera, image size, every colour and all geometry
+//! are required.
+
+use crate::error::{SceneError, Span};
+use crate::node::Node;
+use crate::objects::{parse_object, Materials, ObjectContext};
+use crate::reader::{Source, TableReader};
+use glam::DVec3;
+use scanray_trace::scene::{Camera, ImageSettings, Light, Material, Scene, World};
+use std::path::Path;
+use toml::Spanned;
+
+/// The largest image, in pixels (width × height): 2^26, an 8192 × 8192 image, whose
+/// linear float buffer is 768 MiB.
+pub const MAX_PIXELS: u64 = 1 << 26;
+/// The largest number of samples per pixel.
+pub const MAX_SAMPLES: u32 = 1 << 16;
+/// The largest `max_depth` (reflection and refraction recursion).
+pub const MAX_DEPTH: u32 = 64;
+
+/// Checks image settings against the limits; the message names the offending setting.
+pub fn check_image(image: &ImageSettings) -> Result<(), String> {
+    if image.width == 0 || image.height == 0 {
+        return Err(format!(
+            "the image must be at least 1 × 1 pixels, got {} × {}",
+            image.width, image.height
+        ));
+    }
+    let pixels = u64::from(image.width) * u64::from(image.height);
+    if pixels > MAX_PIXELS {
+        return Err(format!(
+            "{} × {} = {pixels} pixels is over the limit of {MAX_PIXELS} (2^26)",
+            image.width, image.height
+        ));
+    }
+    if image.samples == 0 || image.samples > MAX_SAMPLES {
+        return Err(format!(
+            "samples must be in 1..={MAX_SAMPLES}, got {}",
+            image.samples
+        ));
+    }
+    if image.max_depth > MAX_DEPTH {
+        return Err(format!(
+            "max_depth must be in 0..={MAX_DEPTH}, got {}",
+            image.max_depth
+        ));
+    }
+    Ok(())
+}
+
+/// Reads a scene from a file; errors name the file as given.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: name.clone(),
+        location: None,
+        message: format!("cannot read the scene: {e}"),
+    })?;
+    let base = path.parent().unwrap_or_else(|| Path::new(""));
+    parse_scene(&text, &name, base)
+}
+
+/// Parses scene text. `file_name` is used in messages; `base_dir` resolves relative paths.
+pub fn parse_scene(text: &str, file_name: &str, base_dir: &Path) -> Result<Scene, SceneError> {
+    let src = Source {
+        file: file_name,
+        text,
+    };
+    let root: Node = toml::from_str(text).map_err(|e| toml_error(src, &e))?;
+    let root = Spanned::new(0..0, root);
+    let top = TableReader::new(src, "", &root)?;
+    top.allow(&["camera", "image", "world", "materials", "lights", "objects"])?;
+
+    let camera = camera(&section(&top, "camera")?)?;
+    let image = image(&section(&top, "image")?)?;
+    let world = match top.table("world")? {
+        Some(t) => world(&t)?,
+        None => World {
+            background: DVec3::ZERO,
+            ambient: DVec3::ONE,
+        },
+    };
+
+    let mut materials = Materials::default();
+    if let Some(t) = top.table("materials")? {
+        for (name, m) in t.named_tables()? {
+            let mat = material(&m)?;
+            materials.add(name.get_ref(), mat);
+        }
+    }
+
+    let lights = top
+        .tables("lights")?
+        .iter()
+        .map(light)
+        .collect::<Result<Vec<_>, _>>()?;
+
+    let mut objects = Vec::new();
+    let mut ctx = ObjectContext {
+        base_dir,
+        materials: &mut materials,
+    };
+    for t in top.tables("objects")? {
+        objects.push(parse_object(&t, &mut ctx)?);
+    }
+
+    Ok(Scene {
+        camera,
+        image,
+        world,
+        materials: materials.list,
+        lights,
+        objects,
+    })
+}
+
+fn toml_error(src: Source<'_>, e: &toml::de::Error) -> SceneError {
+    let span: Span = e.span().unwrap_or(0..0);
+    // toml's messages may span lines ("invalid array\nexpected `]`"); ours are one line.
+    let message: Vec<&str> = e
+        .message()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    src.error(&span, message.join(": "))
+}
+
+/// A required top-level section.
+fn section<'a>(top: &TableReader<'a>, name: &str) -> Result<TableReader<'a>, SceneError> {
+    top.table(name)?.ok_or_else(|| {
+        top.source()
+            .error(&top.span(), format!("missing section [{name}]"))
+    })
+}
+
+fn camera(t: &TableReader<'_>) -> Result<Camera, SceneError> {
+    t.allow(&["eye", "look_at", "up", "fov"])?;
+    let eye = t.req_vec3("eye")?;
+    let look_at = t.req_vec3("look_at")?;
+    let up = t.req_vec3("up")?;
+    let fov_deg = t.req_number("fov")?;
+    let at = |key: &str| t.get(key).map_or_else(|| t.span(), |v| v.span());
+    let w = (eye - look_at)
+        .try_normalize()
+        .ok_or_else(|| t.error(&at("look_at"), "look_at must differ from eye"))?;
+    if up.cross(w).try_normalize().is_none() {
+        return Err(t.error(
+            &at("up"),
+            "up must be non-zero and not parallel to the view direction",
+        ));
+    }
+    if !(fov_deg > 0.0 && fov_deg < 180.0) {
+        return Err(t.error(
+            &at("fov"),
+            format!("fov must be between 0 and 180 degrees (exclusive), got {fov_deg}"),
+        ));
+    }
+    Ok(Camera {
+        eye,
+        look_at,
+        up,
+        fov_deg,
+    })
+}
+
+fn image(t: &TableReader<'_>) -> Result<ImageSettings, SceneError> {
+    t.allow(&["width", "height", "samples", "max_depth"])?;
+    let image = ImageSettings {
+        width: t.req_u32("width")?,
+        height: t.req_u32("height")?,
+        samples: t.u32("samples")?.unwrap_or(1),
+        max_depth: t.u32("max_depth")?.unwrap_or(5),
+    };
+    check_image(&image).map_err(|message| {
+        let key = if message.starts_with("samples") {
+            "samples"
+        } else if message.starts_with("max_depth") {
+            "max_depth"
+        } else {
+            "width"
+        };
+        let span = t.key_span(key).unwrap_or_else(|| t.span());
+        t.error(&span, message)
+    })?;
+    Ok(image)
+}
+
+fn world(t: &TableReader<'_>) -> Result<World, SceneError> {
+    t.allow(&["background", "ambient"])?;
+    Ok(World {
+        background: t.vec3("background")?.unwrap_or(DVec3::ZERO),
+        ambient: t.vec3("ambient")?.unwrap_or(DVec3::ONE),
+    })
+}
+
+fn material(t: &TableReader<'_>) -> Result<Material, SceneError> {
+    t.allow(&[
+        "color",
+        "ambient",
+        "diffuse",
+        "specular",
+        "shininess",
+        "reflect",
+        "transmit",
+        "ior",
+    ])?;
+    let d = Material::with_color(t.req_vec3("color")?);
+    let m = Material {
+        color: d.color,
+        ambient: t.number("ambient")?.unwrap_or(d.ambient),
+        diffuse: t.number("diffuse")?.unwrap_or(d.diffuse),
+        specular: t.number("specular")?.unwrap_or(d.specular),
+        shininess: t.number("shininess")?.unwrap_or(d.shininess),
+        reflect: t.number("reflect")?.unwrap_or(d.reflect),
+        transmit: t.number("transmit")?.unwrap_or(d.transmit),
+        ior: t.number("ior")?.unwrap_or(d.ior),
+    };
+    if m.shininess < 0.0 {
+        let span = t.get("shininess").map_or_else(|| t.span(), |v| v.span());
+        return Err(t.error(
+            &span,
+            format!("shininess must be >= 0, got {}", m.shininess),
+        ));
+    }
+    if m.ior <= 0.0 {
+        let span = t.get("ior").map_or_else(|| t.span(), |v| v.span());
+        return Err(t.error(&span, format!("ior must be > 0, got {}", m.ior)));
+    }
+    Ok(m)
+}
+
+/// The light types, for messages.
+pub const LIGHT_TYPES: &[&str] = &["point", "directional"];
+
+fn light(t: &TableReader<'_>) -> Result<Light, SceneError> {
+    let (kind, kind_span) = t.req_string("type")?;
+    match kind {
+        "point" => {
+            t.allow(&["type", "position", "color"])?;
+            Ok(Light::Point {
+                position: t.req_vec3("position")?,
+                color: t.req_vec3("color")?,
+            })
+        }
+        "directional" => {
+            t.allow(&["type", "direction", "color"])?;
+            let direction = t.req_vec3("direction")?;
+            let color = t.req_vec3("color")?;
+            if direction == DVec3::ZERO {
+                let span = t.get("direction").map_or_else(|| t.span(), |v| v.span());
+                return Err(t.error(&span, "the direction is the zero vector"));
+            }
+            Ok(Light::Directional { direction, color })
+        }
+        other => Err(t.error(
+            &kind_span,
+            format!(
+                "unknown light type `{other}` (expected one of: {})",
+                LIGHT_TYPES.join(", ")
+            ),
+        )),
+    }
+}

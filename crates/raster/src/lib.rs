@@ -17,6 +17,7 @@
 pub mod canvas;
 pub mod error;
 pub mod geom;
+pub mod path;
 pub mod span;
 pub mod polygon;
 
@@ -27,3 +28,6 @@ pub use span::Span;
 pub use polygon::{
     polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias, FillRule,
 };
+pub use path::dash::Dash;
+pub use path::stroke::{LineCap, LineJoin, Stroke};
+pub use path::{Affine, Path, Polyline, Segment};

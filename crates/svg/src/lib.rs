@@ -1,2 +1,217 @@
-//! `scanray-svg`: renders SVG files with scanray's rasterizer, parsed by usvg.
+//! `scanray-svg`: renders SVG files with scanray's rasterizer; the SVG is parsed and
+//! normalised by [usvg](https://docs.rs/usvg/0.45).
+//!
+//! # Pipeline
+//! 1. XML is parsed by roxmltree (through usvg), so syntax errors carry a line and column
+//!    ([`SvgError::Syntax`]).
+//! 2. usvg resolves CSS, `use`, units and percentages, shapes (rect, circle, ellipse, line,
+//!    polyline, polygon become paths; arcs become cubics), inherited styles, and the `viewBox`
+//!    (into the root group's transform).
+//! 3. We walk the usvg tree ([`render`]): groups compose their transforms; a group with
+//!    opacity < 1 is rendered into a temporary layer which is then composited with that
+//!    opacity (SVG's group opacity is not the same as multiplying each child's opacity:
+//!    overlapping children must not show through each other). Each path is filled and/or
+//!    stroked, in its `paint-order`.
+//! 4. Fills: the path is mapped to device space and flattened within 0.1 px
+//!    ([`scanray_raster::path::flatten`]). Strokes are built in the path's *user* space (so that
+//!    a skewed or non-uniformly scaled stroke has SVG's shape: the pen is transformed too),
+//!    with the tolerance divided by the transform's largest stretch, and the outline is then
+//!    mapped to device space. Both are scan-converted with the chosen [`Antialias`] mode and
+//!    blended source-over in sRGB.
+//!
+//! # The coordinate mapping
+//! SVG's pixel (0,0) covers the square [0,1]²; scanray's pixel (0,0) is centred on the
+//! origin and covers [−½,½]². So **scanray = SVG − ½**: the device transform is
+//! `translate(−½, −½) · scale(W / width, H / height) · (usvg transforms)`. Without this
+//! shift every edge would land half a pixel off and a 1-unit frame would straddle two
+//! pixel rows instead of covering one.
+//!
+//! # What is skipped
+//! Gradients, patterns, text, images, filters, clip paths, masks and non-normal blend modes
+//! are not rendered; each occurrence adds a [`Warning`] to the result. The library never
+//! prints and never panics on input: every failure is an [`SvgError`].
 #![forbid(unsafe_code)]
+
+pub mod render;
+
+use scanray_raster::{Antialias, Canvas, RasterError};
+use std::fmt;
+
+pub use render::render_tree;
+
+/// How to render.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SvgOptions {
+    /// Antialiasing: exact area coverage (default), n×n supersampling, or none.
+    pub aa: Antialias,
+    /// Output width in pixels; the height follows the aspect ratio (rounded up, as resvg
+    /// does). `None` renders at the SVG's own size.
+    pub width: Option<u32>,
+    /// Flattening tolerance in device pixels (default 0.1).
+    pub tolerance: f64,
+}
+
+impl Default for SvgOptions {
+    fn default() -> Self {
+        Self {
+            aa: Antialias::Exact,
+            width: None,
+            tolerance: scanray_raster::path::DEFAULT_TOLERANCE,
+        }
+    }
+}
+
+/// Something in the SVG that was not rendered.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Warning {
+    /// What was skipped, and where (element id when it has one).
+    pub message: String,
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// Why an SVG could not be rendered.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SvgError {
+    /// A syntax or structure error at a 1-based line and column of the input.
+    Syntax {
+        /// Line, from 1.
+        line: u32,
+        /// Column, from 1 (in characters).
+        column: u32,
+        /// What is wrong.
+        message: String,
+    },
+    /// An invalid option.
+    Options(String),
+    /// The raster layer refused (e.g. the canvas is too large).
+    Raster(RasterError),
+}
+
+impl SvgError {
+    /// The one-line message with a file name in front: `file:line:column: what is wrong`
+    /// (or `file: what is wrong` when there is no position).
+    pub fn with_file(&self, file: &str) -> String {
+        match self {
+            SvgError::Syntax { .. } => format!("{file}:{self}"),
+            _ => format!("{file}: {self}"),
+        }
+    }
+}
+
+impl fmt::Display for SvgError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SvgError::Syntax {
+                line,
+                column,
+                message,
+            } => write!(f, "{line}:{column}: {message}"),
+            SvgError::Options(m) => f.write_str(m),
+            SvgError::Raster(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for SvgError {}
+
+impl From<RasterError> for SvgError {
+    fn from(e: RasterError) -> Self {
+        SvgError::Raster(e)
+    }
+}
+
+/// The 1-based (line, column) of a byte offset, counting columns in characters.
+pub fn text_position(text: &str, offset: usize) -> (u32, u32) {
+    let offset = offset.min(text.len());
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let col = before
+        .rsplit('\n')
+        .next()
+        .map(|l| l.chars().count())
+        .unwrap_or(0)
+        + 1;
+    (line as u32, col as u32)
+}
+
+/// Parses `data` (SVG text, UTF-8) into a usvg tree, mapping errors to positions. The
+/// warnings list `<text>` elements, which usvg drops when built without text support.
+pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
+    let text = std::str::from_utf8(data).map_err(|e| {
+        let valid = &data[..e.valid_up_to()];
+        // The valid prefix is UTF-8 by definition.
+        let (line, column) = std::str::from_utf8(valid)
+            .map(|t| text_position(t, t.len()))
+            .unwrap_or((1, 1));
+        SvgError::Syntax {
+            line,
+            column,
+            message: "the file is not valid UTF-8".into(),
+        }
+    })?;
+    let xml_opt = usvg::roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    let doc = usvg::roxmltree::Document::parse_with_options(text, xml_opt).map_err(|e| {
+        let pos = e.pos();
+        let msg = e.to_string();
+        let suffix = format!(" at {pos}");
+        SvgError::Syntax {
+            line: pos.row,
+            column: pos.col,
+            message: msg.strip_suffix(&suffix).unwrap_or(&msg).to_string(),
+        }
+    })?;
+    let root_pos = text_position(text, doc.root_element().range().start);
+    let warnings = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| {
+            let (line, column) = text_position(text, n.range().start);
+            Warning {
+                message: format!("{line}:{column}: <text> is not rendered (no text support)"),
+            }
+        })
+        .collect();
+    let tree = usvg::Tree::from_xmltree(&doc, &usvg::Options::default()).map_err(|e| {
+        let (line, column) = root_pos;
+        let message = match e {
+            usvg::Error::InvalidSize => {
+                "the <svg> element has no valid size (width, height or viewBox)".to_string()
+            }
+            usvg::Error::ParsingFailed(x) => x.to_string(),
+            other => other.to_string(),
+        };
+        SvgError::Syntax {
+            line,
+            column,
+            message,
+        }
+    })?;
+    Ok((tree, warnings))
+}
+
+/// Renders an SVG document to a new canvas (transparent background). Returns the canvas
+/// and the list of features that were skipped.
+///
+/// ```
+/// use scanray_svg::{render_svg, SvgOptions};
+/// let svg = br#"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="2">
+///                 <rect x="0" y="0" width="2" height="2" fill="#ff0000"/></svg>"#;
+/// let (canvas, warnings) = render_svg(svg, &SvgOptions::default()).unwrap();
+/// assert!(warnings.is_empty());
+/// assert_eq!(canvas.pixel((1, 1).into()).unwrap().r, 255);
+/// assert_eq!(canvas.pixel((2, 1).into()).unwrap().a, 0);
+/// ```
+pub fn render_svg(data: &[u8], opts: &SvgOptions) -> Result<(Canvas, Vec<Warning>), SvgError> {
+    let (tree, mut warnings) = parse(data)?;
+    let (canvas, more) = render_tree(&tree, opts)?;
+    warnings.extend(more);
+    Ok((canvas, warnings))
+}

@@ -1,0 +1,344 @@
+//! Walking the usvg tree: transforms, group layers, fills and strokes.
+//!
+//! Invariants: only [`Canvas`] methods write pixels; every coordinate is mapped through one
+//! [`Affine`] per node (`device = translate(−½,−½) · scale · group transforms`); a node that
+//! cannot be rendered adds a [`Warning`] and is skipped, it never aborts the render.
+
+use crate::{SvgError, SvgOptions, Warning};
+use scanray_raster::path::{Affine, Path};
+use scanray_raster::{polygon_mask, Dash, FillRule, LineCap, LineJoin, Point, Rect, Rgba8, Stroke};
+use scanray_raster::{Antialias, Canvas};
+use usvg::tiny_skia_path::PathSegment;
+
+/// The deepest group nesting rendered with layers (each layer is a full canvas).
+const MAX_LAYER_DEPTH: usize = 16;
+
+struct Ctx<'a> {
+    opts: &'a SvgOptions,
+    warnings: Vec<Warning>,
+    width: u32,
+    height: u32,
+}
+
+impl Ctx<'_> {
+    fn warn(&mut self, message: String) {
+        // Keep the list bounded on hostile input.
+        if self.warnings.len() < 1000 {
+            self.warnings.push(Warning { message });
+        }
+    }
+}
+
+/// Renders a parsed tree; see [`crate::render_svg`].
+pub fn render_tree(
+    tree: &usvg::Tree,
+    opts: &SvgOptions,
+) -> Result<(Canvas, Vec<Warning>), SvgError> {
+    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
+        return Err(SvgError::Options(format!(
+            "tolerance must be a positive number, got {}",
+            opts.tolerance
+        )));
+    }
+    if let Antialias::Supersample(n) = opts.aa {
+        if !(1..=16).contains(&n) {
+            return Err(SvgError::Options(format!(
+                "supersampling factor {n} is not in 1..=16"
+            )));
+        }
+    }
+    let size = tree.size();
+    let (sw, sh) = (size.width() as f64, size.height() as f64);
+    let (width, height) = match opts.width {
+        Some(0) => return Err(SvgError::Options("--width must be at least 1".into())),
+        Some(w) => (w, (w as f64 * sh / sw).ceil().max(1.0)),
+        None => (sw.ceil().max(1.0) as u32, sh.ceil().max(1.0)),
+    };
+    if height > u32::MAX as f64 {
+        return Err(SvgError::Options("the output height is too large".into()));
+    }
+    let height = height as u32;
+    let mut canvas = Canvas::new(width, height)?;
+    let device = Affine::translate(-0.5, -0.5)
+        .then_after(&Affine::scale(width as f64 / sw, height as f64 / sh));
+    let mut ctx = Ctx {
+        opts,
+        warnings: Vec::new(),
+        width,
+        height,
+    };
+    group(tree.root(), &device, &mut canvas, &mut ctx, 0)?;
+    Ok((canvas, ctx.warnings))
+}
+
+fn affine(t: usvg::Transform) -> Affine {
+    Affine([
+        t.sx as f64,
+        t.ky as f64,
+        t.kx as f64,
+        t.sy as f64,
+        t.tx as f64,
+        t.ty as f64,
+    ])
+}
+
+fn label(id: &str, what: &str) -> String {
+    if id.is_empty() {
+        what.to_string()
+    } else {
+        format!("{what} '{id}'")
+    }
+}
+
+fn group(
+    g: &usvg::Group,
+    parent: &Affine,
+    canvas: &mut Canvas,
+    ctx: &mut Ctx,
+    depth: usize,
+) -> Result<(), SvgError> {
+    let ts = parent.then_after(&affine(g.transform()));
+    if g.clip_path().is_some() {
+        ctx.warn(format!(
+            "{}: clip-path is not supported; drawn unclipped",
+            label(g.id(), "group")
+        ));
+    }
+    if g.mask().is_some() {
+        ctx.warn(format!(
+            "{}: mask is not supported; drawn unmasked",
+            label(g.id(), "group")
+        ));
+    }
+    if !g.filters().is_empty() {
+        ctx.warn(format!(
+            "{}: filters are not supported; drawn unfiltered",
+            label(g.id(), "group")
+        ));
+    }
+    if g.blend_mode() != usvg::BlendMode::Normal {
+        ctx.warn(format!(
+            "{}: blend modes are not supported; drawn source-over",
+            label(g.id(), "group")
+        ));
+    }
+    let opacity = g.opacity().get();
+    if opacity < 1.0 && depth < MAX_LAYER_DEPTH {
+        let alpha = (opacity * 255.0).round() as u8;
+        if alpha == 0 {
+            return Ok(());
+        }
+        let mut layer = Canvas::new(ctx.width, ctx.height)?;
+        children(g, &ts, &mut layer, ctx, depth + 1)?;
+        composite(canvas, &layer, alpha);
+        Ok(())
+    } else {
+        children(g, &ts, canvas, ctx, depth)
+    }
+}
+
+fn children(
+    g: &usvg::Group,
+    ts: &Affine,
+    canvas: &mut Canvas,
+    ctx: &mut Ctx,
+    depth: usize,
+) -> Result<(), SvgError> {
+    for node in g.children() {
+        match node {
+            usvg::Node::Group(cg) => group(cg, ts, canvas, ctx, depth)?,
+            usvg::Node::Path(p) => path(p, ts, canvas, ctx)?,
+            usvg::Node::Image(i) => ctx.warn(format!(
+                "{}: images are not supported",
+                label(i.id(), "image")
+            )),
+            usvg::Node::Text(t) => {
+                ctx.warn(format!("{}: text is not supported", label(t.id(), "text")))
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Source-over of a premultiplied layer with a group opacity.
+fn composite(dst: &mut Canvas, layer: &Canvas, alpha: u8) {
+    let w = layer.width() as usize;
+    for (i, px) in layer.data().chunks_exact(4).enumerate() {
+        if px[3] == 0 {
+            continue;
+        }
+        let p = Point::new((i % w) as i32, (i / w) as i32);
+        let c = scanray_raster::canvas::unpremultiply([px[0], px[1], px[2], px[3]]);
+        dst.blend_pixel(p, c, alpha);
+    }
+}
+
+/// usvg's path data as a scanray [`Path`] (still in user space).
+pub fn convert_path(data: &usvg::tiny_skia_path::Path) -> Path {
+    let mut p = Path::new();
+    let v = |q: usvg::tiny_skia_path::Point| [q.x as f64, q.y as f64];
+    for seg in data.segments() {
+        match seg {
+            PathSegment::MoveTo(a) => {
+                p.move_to(a.x as f64, a.y as f64);
+            }
+            PathSegment::LineTo(a) => {
+                p.line_to(a.x as f64, a.y as f64);
+            }
+            PathSegment::QuadTo(c, a) => {
+                p.quad_to(c.x as f64, c.y as f64, a.x as f64, a.y as f64);
+            }
+            PathSegment::CubicTo(c1, c2, a) => {
+                p.cubic_to(v(c1), v(c2), v(a));
+            }
+            PathSegment::Close => {
+                p.close();
+            }
+        }
+    }
+    p
+}
+
+fn color(paint: &usvg::Paint, opacity: f32, what: &str, ctx: &mut Ctx) -> Option<Rgba8> {
+    match paint {
+        usvg::Paint::Color(c) => {
+            let a = (opacity * 255.0).round().clamp(0.0, 255.0) as u8;
+            Some(Rgba8::new(c.red, c.green, c.blue, a))
+        }
+        usvg::Paint::LinearGradient(_) => {
+            ctx.warn(format!("{what}: linear gradients are not supported"));
+            None
+        }
+        usvg::Paint::RadialGradient(_) => {
+            ctx.warn(format!("{what}: radial gradients are not supported"));
+            None
+        }
+        usvg::Paint::Pattern(_) => {
+            ctx.warn(format!("{what}: patterns are not supported"));
+            None
+        }
+    }
+}
+
+fn path(p: &usvg::Path, ts: &Affine, canvas: &mut Canvas, ctx: &mut Ctx) -> Result<(), SvgError> {
+    if !p.is_visible() {
+        return Ok(());
+    }
+    let user = convert_path(p.data());
+    let name = label(p.id(), "path");
+    let stroke_first = p.paint_order() == usvg::PaintOrder::StrokeAndFill;
+    if stroke_first {
+        stroke(p, &user, ts, &name, canvas, ctx)?;
+    }
+    if let Some(f) = p.fill() {
+        if let Some(c) = color(f.paint(), f.opacity().get(), &name, ctx) {
+            let rule = match f.rule() {
+                usvg::FillRule::NonZero => FillRule::NonZero,
+                usvg::FillRule::EvenOdd => FillRule::EvenOdd,
+            };
+            let contours = user.transform(ts).fill_contours(ctx.opts.tolerance)?;
+            fill(&contours, rule, c, canvas, ctx)?;
+        }
+    }
+    if !stroke_first {
+        stroke(p, &user, ts, &name, canvas, ctx)?;
+    }
+    Ok(())
+}
+
+fn stroke(
+    p: &usvg::Path,
+    user: &Path,
+    ts: &Affine,
+    name: &str,
+    canvas: &mut Canvas,
+    ctx: &mut Ctx,
+) -> Result<(), SvgError> {
+    let Some(s) = p.stroke() else {
+        return Ok(());
+    };
+    let Some(c) = color(s.paint(), s.opacity().get(), name, ctx) else {
+        return Ok(());
+    };
+    let scale = ts.max_scale();
+    if !(scale.is_finite() && scale > 0.0) {
+        return Ok(()); // a degenerate transform paints nothing
+    }
+    let join = match s.linejoin() {
+        usvg::LineJoin::Miter => LineJoin::Miter(s.miterlimit().get() as f64),
+        usvg::LineJoin::MiterClip => {
+            ctx.warn(format!("{name}: miter-clip joins are drawn as miter joins"));
+            LineJoin::Miter(s.miterlimit().get() as f64)
+        }
+        usvg::LineJoin::Round => LineJoin::Round,
+        usvg::LineJoin::Bevel => LineJoin::Bevel,
+    };
+    let cap = match s.linecap() {
+        usvg::LineCap::Butt => LineCap::Butt,
+        usvg::LineCap::Round => LineCap::Round,
+        usvg::LineCap::Square => LineCap::Square,
+    };
+    let dash = s
+        .dasharray()
+        .map(|a| Dash::new(a.iter().map(|&v| v as f64).collect(), s.dashoffset() as f64));
+    let style = Stroke {
+        width: s.width().get() as f64,
+        cap,
+        join,
+        dash,
+    };
+    let outline = style.outline(user, ctx.opts.tolerance / scale)?;
+    let device: Vec<Vec<[f64; 2]>> = outline
+        .into_iter()
+        .map(|c| c.into_iter().map(|q| ts.apply(q)).collect())
+        .collect();
+    fill(&device, FillRule::NonZero, c, canvas, ctx)
+}
+
+/// Scan-converts contours over their bounding box (clipped to the canvas) and blends.
+fn fill(
+    contours: &[Vec<[f64; 2]>],
+    rule: FillRule,
+    c: Rgba8,
+    canvas: &mut Canvas,
+    ctx: &mut Ctx,
+) -> Result<(), SvgError> {
+    if c.a == 0 || contours.is_empty() {
+        return Ok(());
+    }
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for q in contours.iter().flatten() {
+        if !(q[0].is_finite() && q[1].is_finite()) {
+            return Ok(()); // overflowed geometry paints nothing
+        }
+        x0 = x0.min(q[0]);
+        y0 = y0.min(q[1]);
+        x1 = x1.max(q[0]);
+        y1 = y1.max(q[1]);
+    }
+    // Pixel x is touched only if [x−½, x+½] meets [x0, x1].
+    let clamp = |v: f64| v.clamp(-1.0, i32::MAX as f64) as i32;
+    let bbox = Rect::new(
+        clamp((x0 - 0.5).floor()),
+        clamp((y0 - 0.5).floor()),
+        clamp((x1 + 0.5).ceil() + 1.0),
+        clamp((y1 + 0.5).ceil() + 1.0),
+    );
+    let clip = bbox.intersect(&canvas.bounds());
+    if clip.is_empty() {
+        return Ok(());
+    }
+    let mask = polygon_mask(contours, rule, clip, ctx.opts.aa)?;
+    let w = clip.width() as usize;
+    for (i, &m) in mask.iter().enumerate() {
+        if m <= 0.0 {
+            continue;
+        }
+        let cov = (m.min(1.0) * 255.0).round() as u8;
+        if cov > 0 {
+            let p = Point::new(clip.x0 + (i % w) as i32, clip.y0 + (i / w) as i32);
+            canvas.blend_pixel(p, c, cov);
+        }
+    }
+    Ok(())
+}

@@ -8,9 +8,102 @@
 //!
 //! Output: PNG through the `png` crate (un-premultiplied, 8-bit RGBA) and binary PPM (P6,
 //! composited over black, which for premultiplied storage is the stored RGB).
+//!
+//! Coverage blending ([`Canvas::fill_coverage`]) scales the source alpha by the coverage and
+//! composites either directly on the stored sRGB bytes ([`BlendSpace::Srgb`], what browsers
+//! and tiny-skia do) or in linear light ([`BlendSpace::Linear`]): both colours are decoded
+//! with the IEC 61966-2-1 sRGB transfer curve, blended, and re-encoded, through lookup
+//! tables. Linear blending keeps a half-covered white-on-black edge at half the *light*
+//! (sRGB 188) instead of half the code value (128).
+//!
+//! Supersampling by downsampling ([`Canvas::downsample`], [`render_downsampled`]): draw at
+//! k× resolution, then reduce with a box filter (the mean of each k×k block) or a tent
+//! filter (separable, radius k high-resolution pixels), in premultiplied space.
 
-use crate::{Point, RasterError, Rect};
+use crate::polygon::{Antialias, CoverageRasterizer, FillRule, ScanlineFiller};
+use crate::{Point, RasterError, Rect, Span};
 use std::io::Write;
+use std::sync::OnceLock;
+
+/// Where coverage blending happens.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum BlendSpace {
+    /// On the stored sRGB-encoded bytes (the web's and tiny-skia's convention).
+    #[default]
+    Srgb,
+    /// In linear light: decode with the sRGB curve, blend, encode.
+    Linear,
+}
+
+/// The downsampling filter of [`Canvas::downsample`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum DownsampleFilter {
+    /// The mean of each k×k block.
+    #[default]
+    Box,
+    /// A separable tent (triangle) of radius k high-resolution pixels around each output
+    /// pixel's centre, renormalised at the borders.
+    Tent,
+}
+
+/// The IEC 61966-2-1 sRGB decoding curve (code value in [0,1] → linear light).
+pub fn srgb_to_linear(c: f64) -> f64 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The IEC 61966-2-1 sRGB encoding curve (linear light in [0,1] → code value).
+pub fn linear_to_srgb(l: f64) -> f64 {
+    if l <= 0.0031308 {
+        l * 12.92
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+const ENC_STEPS: usize = 4096;
+
+struct SrgbTables {
+    /// Linear light of each 8-bit code value.
+    decode: [f32; 256],
+    /// Encoded value ×255 at linear `i / ENC_STEPS`, for linear interpolation.
+    encode: Vec<f32>,
+}
+
+fn tables() -> &'static SrgbTables {
+    static T: OnceLock<SrgbTables> = OnceLock::new();
+    T.get_or_init(|| {
+        let mut decode = [0f32; 256];
+        for (i, d) in decode.iter_mut().enumerate() {
+            *d = srgb_to_linear(i as f64 / 255.0) as f32;
+        }
+        let encode = (0..=ENC_STEPS)
+            .map(|i| (linear_to_srgb(i as f64 / ENC_STEPS as f64) * 255.0) as f32)
+            .collect();
+        SrgbTables { decode, encode }
+    })
+}
+
+/// Linear light of an 8-bit sRGB code value, by table.
+#[inline]
+pub fn decode_srgb8(c: u8) -> f32 {
+    tables().decode[c as usize]
+}
+
+/// The 8-bit sRGB code value of linear light `l` (clamped to [0,1]), by an interpolated
+/// table, rounded to nearest.
+#[inline]
+pub fn encode_srgb8(l: f32) -> u8 {
+    let t = tables();
+    let x = l.clamp(0.0, 1.0) * ENC_STEPS as f32;
+    let i = (x as usize).min(ENC_STEPS - 1);
+    let f = x - i as f32;
+    let v = t.encode[i] + (t.encode[i + 1] - t.encode[i]) * f;
+    (v + 0.5) as u8
+}
 
 /// The largest canvas, in pixels (2^28): 1 GiB of RGBA8.
 pub const MAX_PIXELS: u64 = 1 << 28;
@@ -134,7 +227,12 @@ impl Canvas {
     /// The stored premultiplied pixel, or `None` outside the canvas.
     pub fn pixel_premultiplied(&self, p: Point) -> Option<[u8; 4]> {
         let i = self.index(p.x, p.y)?;
-        Some([self.data[i], self.data[i + 1], self.data[i + 2], self.data[i + 3]])
+        Some([
+            self.data[i],
+            self.data[i + 1],
+            self.data[i + 2],
+            self.data[i + 3],
+        ])
     }
 
     /// The pixel as a straight colour, or `None` outside the canvas.
@@ -183,6 +281,165 @@ impl Canvas {
         }
     }
 
+    /// Source-over fills each span with `color` (spans outside the canvas are clipped).
+    pub fn fill_spans(&mut self, spans: &[Span], color: Rgba8) {
+        for s in spans {
+            self.fill_span(s.y, s.x0, s.x1, color);
+        }
+    }
+
+    /// Blends `color` at `p` with fractional coverage `cov` (clamped to [0,1]) in `space`.
+    #[inline]
+    pub fn blend_coverage(&mut self, p: Point, color: Rgba8, cov: f32, space: BlendSpace) {
+        if let Some(i) = self.index(p.x, p.y) {
+            let src = premultiply(color);
+            blend_cov(&mut self.data[i..i + 4], color, src, cov, space);
+        }
+    }
+
+    /// Blends `color` through a row of coverages: pixel `(x0 + i, y)` gets `cov[i]`.
+    /// Pixels outside the canvas are skipped; coverage 1 of an opaque colour stores it.
+    pub fn fill_coverage_row(
+        &mut self,
+        y: i32,
+        x0: i32,
+        cov: &[f32],
+        color: Rgba8,
+        space: BlendSpace,
+    ) {
+        if y < 0 || y as u32 >= self.height || cov.is_empty() {
+            return;
+        }
+        let w = self.width as i64;
+        let a = (x0 as i64).max(0);
+        let b = (x0 as i64 + cov.len() as i64).min(w);
+        if a >= b {
+            return;
+        }
+        let src = premultiply(color);
+        let row = y as usize * self.width as usize * 4;
+        let px = &mut self.data[row + a as usize * 4..row + b as usize * 4];
+        let cov = &cov[(a - x0 as i64) as usize..(b - x0 as i64) as usize];
+        for (d, &c) in px.chunks_exact_mut(4).zip(cov) {
+            blend_cov(d, color, src, c, space);
+        }
+    }
+
+    /// Blends `color` through a coverage mask laid out row-major over `clip` (as returned
+    /// by [`crate::polygon_coverage`]). Errors when the mask length is not the clip's area.
+    pub fn fill_coverage(
+        &mut self,
+        clip: Rect,
+        coverage: &[f32],
+        color: Rgba8,
+        space: BlendSpace,
+    ) -> Result<(), RasterError> {
+        let w = clip.width() as usize;
+        if (w as u64) * clip.height() as u64 != coverage.len() as u64 {
+            return Err(RasterError::OutOfRange(format!(
+                "coverage mask of {} values does not match a {}x{} clip",
+                coverage.len(),
+                clip.width(),
+                clip.height()
+            )));
+        }
+        if w == 0 {
+            return Ok(());
+        }
+        for (j, row) in coverage.chunks_exact(w).enumerate() {
+            self.fill_coverage_row(clip.y0 + j as i32, clip.x0, row, color, space);
+        }
+        Ok(())
+    }
+
+    /// Fills a polygon (see [`crate::polygon`]) with `color`, clipped to the canvas.
+    /// For repeated fills, [`PolygonPainter`] reuses its buffers.
+    pub fn fill_polygon(
+        &mut self,
+        contours: &[Vec<[f64; 2]>],
+        rule: FillRule,
+        color: Rgba8,
+        aa: Antialias,
+        space: BlendSpace,
+    ) -> Result<(), RasterError> {
+        PolygonPainter::new().fill(self, contours, rule, color, aa, space)
+    }
+
+    /// Reduces the canvas by an integer factor `k` (both sides must be multiples of k),
+    /// averaging premultiplied values with `filter`: the "render at k× and downsample"
+    /// antialiasing.
+    pub fn downsample(&self, k: u32, filter: DownsampleFilter) -> Result<Canvas, RasterError> {
+        if k == 0 || self.width % k != 0 || self.height % k != 0 {
+            return Err(RasterError::OutOfRange(format!(
+                "downsampling factor {k} does not divide {}x{}",
+                self.width, self.height
+            )));
+        }
+        let (ow, oh) = (self.width / k, self.height / k);
+        let mut out = Canvas::new(ow, oh)?;
+        match filter {
+            DownsampleFilter::Box => {
+                let n = (k * k) as u32;
+                let w = self.width as usize;
+                let mut acc = vec![0u32; ow as usize * 4];
+                for oy in 0..oh as usize {
+                    acc.iter_mut().for_each(|a| *a = 0);
+                    for sy in oy * k as usize..(oy + 1) * k as usize {
+                        let row = &self.data[sy * w * 4..(sy + 1) * w * 4];
+                        for (sx, px) in row.chunks_exact(4).enumerate() {
+                            let o = sx / k as usize * 4;
+                            for c in 0..4 {
+                                acc[o + c] += px[c] as u32;
+                            }
+                        }
+                    }
+                    let dst = &mut out.data[oy * ow as usize * 4..(oy + 1) * ow as usize * 4];
+                    for (d, a) in dst.iter_mut().zip(&acc) {
+                        *d = ((a + n / 2) / n) as u8;
+                    }
+                }
+            }
+            DownsampleFilter::Tent => {
+                let wx = tent_weights(self.width, k);
+                let wy = tent_weights(self.height, k);
+                // Horizontal pass into f32, then vertical.
+                let (w, h) = (self.width as usize, self.height as usize);
+                let mut tmp = vec![0f32; ow as usize * h * 4];
+                for y in 0..h {
+                    for (ox, taps) in wx.iter().enumerate() {
+                        let mut a = [0f32; 4];
+                        for &(sx, wt) in taps {
+                            let i = (y * w + sx) * 4;
+                            for c in 0..4 {
+                                a[c] += wt * self.data[i + c] as f32;
+                            }
+                        }
+                        tmp[(y * ow as usize + ox) * 4..][..4].copy_from_slice(&a);
+                    }
+                }
+                for (oy, taps) in wy.iter().enumerate() {
+                    for ox in 0..ow as usize {
+                        let mut a = [0f32; 4];
+                        for &(sy, wt) in taps {
+                            let i = (sy * ow as usize + ox) * 4;
+                            for c in 0..4 {
+                                a[c] += wt * tmp[i + c];
+                            }
+                        }
+                        let o = (oy * ow as usize + ox) * 4;
+                        let al = (a[3] + 0.5).clamp(0.0, 255.0) as u8;
+                        out.data[o + 3] = al;
+                        for c in 0..3 {
+                            // Keep the premultiplied invariant channel <= alpha.
+                            out.data[o + c] = ((a[c] + 0.5).clamp(0.0, 255.0) as u8).min(al);
+                        }
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+
     /// PNG bytes (8-bit straight RGBA).
     pub fn encode_png(&self) -> Result<Vec<u8>, RasterError> {
         let mut out = Vec::new();
@@ -218,6 +475,95 @@ impl Canvas {
     }
 }
 
+/// "Render at k× and downsample": makes a `width·k × height·k` canvas filled with
+/// `background`, lets `draw` paint it (in coordinates scaled by k), and reduces it with
+/// `filter`.
+pub fn render_downsampled(
+    width: u32,
+    height: u32,
+    k: u32,
+    filter: DownsampleFilter,
+    background: Rgba8,
+    draw: impl FnOnce(&mut Canvas),
+) -> Result<Canvas, RasterError> {
+    let kw = width.checked_mul(k);
+    let kh = height.checked_mul(k);
+    let (Some(kw), Some(kh)) = (kw, kh) else {
+        return Err(RasterError::CanvasTooLarge { width, height });
+    };
+    let mut big = Canvas::filled(kw, kh, background)?;
+    draw(&mut big);
+    big.downsample(k, filter)
+}
+
+/// Per output pixel, the (source index, weight) taps of a tent of radius k around the
+/// output pixel's centre `k·o + (k−1)/2`, normalised to sum 1.
+fn tent_weights(src_len: u32, k: u32) -> Vec<Vec<(usize, f32)>> {
+    let kf = k as f64;
+    (0..src_len / k)
+        .map(|o| {
+            let c = kf * o as f64 + (kf - 1.0) / 2.0;
+            let lo = (c - kf).ceil().max(0.0) as i64;
+            let hi = ((c + kf).floor() as i64).min(src_len as i64 - 1);
+            let mut taps: Vec<(usize, f32)> = (lo..=hi)
+                .filter_map(|i| {
+                    let w = kf - (i as f64 - c).abs();
+                    (w > 0.0).then_some((i as usize, w as f32))
+                })
+                .collect();
+            let s: f32 = taps.iter().map(|t| t.1).sum();
+            for t in &mut taps {
+                t.1 /= s;
+            }
+            taps
+        })
+        .collect()
+}
+
+/// A reusable polygon painter: the scan-line filler, the coverage rasterizer and their
+/// buffers, kept between fills so that repeated fills allocate nothing once warm.
+#[derive(Debug, Default, Clone)]
+pub struct PolygonPainter {
+    spans: ScanlineFiller,
+    coverage: CoverageRasterizer,
+    supersample: Vec<f32>,
+}
+
+impl PolygonPainter {
+    /// A painter with empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Fills a polygon onto `canvas` (clipped to it) with `color`: aliased spans, n×n
+    /// supersampling, or exact area coverage, blended in `space`.
+    pub fn fill(
+        &mut self,
+        canvas: &mut Canvas,
+        contours: &[Vec<[f64; 2]>],
+        rule: FillRule,
+        color: Rgba8,
+        aa: Antialias,
+        space: BlendSpace,
+    ) -> Result<(), RasterError> {
+        let clip = canvas.bounds();
+        match aa {
+            Antialias::None => self.spans.for_each_span(contours, rule, clip, |s| {
+                canvas.fill_span(s.y, s.x0, s.x1, color)
+            }),
+            Antialias::Exact => self
+                .coverage
+                .for_each_row(contours, rule, clip, |y, x, cov| {
+                    canvas.fill_coverage_row(y, x, cov, color, space)
+                }),
+            Antialias::Supersample(n) => {
+                self.supersample = crate::polygon::polygon_supersample(contours, rule, clip, n)?;
+                canvas.fill_coverage(clip, &self.supersample, color, space)
+            }
+        }
+    }
+}
+
 /// Straight → premultiplied, rounded to nearest.
 #[inline]
 pub const fn premultiply(c: Rgba8) -> [u8; 4] {
@@ -245,6 +591,44 @@ pub fn unpremultiply(p: [u8; 4]) -> Rgba8 {
         }
     };
     Rgba8::new(f(p[0]), f(p[1]), f(p[2]), p[3])
+}
+
+/// Blends with fractional coverage in the given space. `src` is `premultiply(color)`.
+#[inline]
+fn blend_cov(dst: &mut [u8], color: Rgba8, src: [u8; 4], cov: f32, space: BlendSpace) {
+    if !(cov > 0.0) {
+        return;
+    }
+    if cov >= 1.0 && src[3] == 255 {
+        dst.copy_from_slice(&src);
+        return;
+    }
+    match space {
+        BlendSpace::Srgb => {
+            let c = (cov.min(1.0) * 255.0 + 0.5) as u8;
+            blend_px(dst, src, c);
+        }
+        BlendSpace::Linear => {
+            let sa = color.a as f32 / 255.0 * cov.min(1.0);
+            if sa <= 0.0 {
+                return;
+            }
+            let da = dst[3] as f32 / 255.0;
+            let d = unpremultiply([dst[0], dst[1], dst[2], dst[3]]);
+            let oa = sa + da * (1.0 - sa);
+            let sc = [color.r, color.g, color.b];
+            let dc = [d.r, d.g, d.b];
+            let mut out = [0u8; 4];
+            let a8 = (oa * 255.0 + 0.5) as u8;
+            for k in 0..3 {
+                let lin = (decode_srgb8(sc[k]) * sa + decode_srgb8(dc[k]) * da * (1.0 - sa)) / oa;
+                // Store premultiplied: the encoded straight value times the alpha.
+                out[k] = mul_div255(encode_srgb8(lin), a8);
+            }
+            out[3] = a8;
+            dst.copy_from_slice(&out);
+        }
+    }
 }
 
 /// Source-over of premultiplied `src` scaled by coverage onto premultiplied `dst`.

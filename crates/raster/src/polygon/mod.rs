@@ -192,6 +192,6 @@ pub fn polygon_supersample(
             row[(px - cx0) as usize] += (hi - lo) as u32;
         }
     })?;
-    let inv = 1.0 / (n as f32 * n as f32);
-    Ok(counts.into_iter().map(|c| c as f32 * inv).collect())
+    let nn = n as f32 * n as f32;
+    Ok(counts.into_iter().map(|c| c as f32 / nn).collect())
 }

@@ -6,7 +6,7 @@
 //! watertight triangle test. It is the reference the wide BVH is checked against, and
 //! the structure `--stats` reports SAH costs for.
 
-use super::build::{BuildNode, Box3};
+use super::build::{Box3, BuildNode};
 use super::bvh4::{TravRay, SLAB_SCALE, STACK};
 use super::triangle::{intersect_triangle, RayPre};
 use super::{Hit32, Ray32};
@@ -40,7 +40,11 @@ pub struct BinaryBvh {
 
 impl BinaryBvh {
     /// Flattens a build tree; `tri(k)` gives the k-th triangle of the leaf order and its id.
-    pub fn flatten(root: &BuildNode, n: usize, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> Self {
+    pub fn flatten(
+        root: &BuildNode,
+        n: usize,
+        tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32),
+    ) -> Self {
         let mut b = BinaryBvh::default();
         for k in 0..n {
             let (t, p) = tri(k);
@@ -54,7 +58,12 @@ impl BinaryBvh {
     fn flatten_rec(&mut self, node: &BuildNode) -> usize {
         let bb: Box3 = node.bounds();
         let idx = self.nodes.len();
-        self.nodes.push(BinNode { min: bb.min.to_array(), max: bb.max.to_array(), offset: 0, meta: 0 });
+        self.nodes.push(BinNode {
+            min: bb.min.to_array(),
+            max: bb.max.to_array(),
+            offset: 0,
+            meta: 0,
+        });
         match node {
             BuildNode::Leaf { start, count, .. } => {
                 self.nodes[idx].offset = *start;
@@ -75,7 +84,11 @@ impl BinaryBvh {
         let mut t0 = t_min;
         let mut t1 = t_max;
         for a in 0..3 {
-            let (lo, hi) = if r.near[a] == a { (n.min[a], n.max[a]) } else { (n.max[a], n.min[a]) };
+            let (lo, hi) = if r.near[a] == a {
+                (n.min[a], n.max[a])
+            } else {
+                (n.max[a], n.min[a])
+            };
             let tn = (lo - r.org[a]) * r.idir[a];
             let tf = (hi - r.org[a]) * r.idir[a] * SLAB_SCALE;
             t0 = if tn > t0 { tn } else { t0 };
@@ -87,7 +100,9 @@ impl BinaryBvh {
     /// Closest hit (or any hit when `any`, returned as a hit with that t).
     pub fn traverse(&self, ray: &Ray32, any: bool) -> Hit32 {
         let mut best = Hit32::MISS;
-        let Some(tr) = TravRay::new(ray) else { return best };
+        let Some(tr) = TravRay::new(ray) else {
+            return best;
+        };
         if self.nodes.is_empty() {
             return best;
         }
@@ -105,7 +120,12 @@ impl BinaryBvh {
                         let [a, b, c] = self.tris[k];
                         if let Some(h) = intersect_triangle(&pre, a, b, c, ray.t_min, t_max) {
                             t_max = h.t;
-                            best = Hit32 { t: h.t, prim: self.prims[k], u: h.u, v: h.v };
+                            best = Hit32 {
+                                t: h.t,
+                                prim: self.prims[k],
+                                u: h.u,
+                                v: h.v,
+                            };
                             if any {
                                 return best;
                             }

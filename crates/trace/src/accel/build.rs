@@ -43,13 +43,19 @@ impl Box3 {
     /// Union.
     #[inline]
     pub fn union(self, o: Box3) -> Box3 {
-        Box3 { min: self.min.min(o.min), max: self.max.max(o.max) }
+        Box3 {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
     }
 
     /// Grows to hold `p`.
     #[inline]
     pub fn grow(self, p: Vec3A) -> Box3 {
-        Box3 { min: self.min.min(p), max: self.max.max(p) }
+        Box3 {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
     }
 
     /// Half the surface area (0 for empty boxes); the SAH only needs ratios.
@@ -120,7 +126,11 @@ pub struct BuildParams {
 
 impl Default for BuildParams {
     fn default() -> Self {
-        Self { max_leaf: 8, block: 4, traversal_cost: 1.0 }
+        Self {
+            max_leaf: 8,
+            block: 4,
+            traversal_cost: 1.0,
+        }
     }
 }
 
@@ -137,10 +147,16 @@ pub struct BuildTree {
 /// filtered out by the caller.
 pub fn build(mut prims: Vec<PrimRef>, params: BuildParams) -> BuildTree {
     if prims.is_empty() {
-        return BuildTree { root: None, order: Vec::new() };
+        return BuildTree {
+            root: None,
+            order: Vec::new(),
+        };
     }
     let root = build_rec(&mut prims, 0, 0, &params);
-    BuildTree { root: Some(root), order: prims.iter().map(|p| p.index).collect() }
+    BuildTree {
+        root: Some(root),
+        order: prims.iter().map(|p| p.index).collect(),
+    }
 }
 
 #[inline]
@@ -167,7 +183,11 @@ fn bounds_of(prims: &[PrimRef]) -> (Box3, Box3) {
 fn build_rec(prims: &mut [PrimRef], start: usize, depth: usize, p: &BuildParams) -> BuildNode {
     let n = prims.len();
     let (bounds, cbounds) = bounds_of(prims);
-    let make_leaf = || BuildNode::Leaf { bounds, start: start as u32, count: n as u32 };
+    let make_leaf = || BuildNode::Leaf {
+        bounds,
+        start: start as u32,
+        count: n as u32,
+    };
     if n == 1 {
         return make_leaf();
     }
@@ -286,9 +306,16 @@ fn children(
             || build_rec(right, start + mid, depth + 1, p),
         )
     } else {
-        (build_rec(left, start, depth + 1, p), build_rec(right, start + mid, depth + 1, p))
+        (
+            build_rec(left, start, depth + 1, p),
+            build_rec(right, start + mid, depth + 1, p),
+        )
     };
-    BuildNode::Inner { bounds, axis: axis as u8, children: Box::new([l, r]) }
+    BuildNode::Inner {
+        bounds,
+        axis: axis as u8,
+        children: Box::new([l, r]),
+    }
 }
 
 /// Stable-enough in-place partition: returns the count of elements satisfying `pred`, which

@@ -17,7 +17,7 @@
 //! f32 min/max of f32 vertices, so traversal never culls a box the ray truly enters.
 //! Inverse directions are clamped to ±f32::MAX so no NaN can arise (0·∞).
 
-use super::build::{BuildNode, Box3};
+use super::build::{Box3, BuildNode};
 use super::simd::Lanes;
 use super::triangle::{RayPre, Tri4};
 use super::{Hit32, Ray32};
@@ -73,7 +73,11 @@ pub struct TravRay {
 impl TravRay {
     /// Precomputes; `None` for rays with non-finite or zero direction or non-finite origin.
     pub fn new(ray: &Ray32) -> Option<Self> {
-        let ok = ray.origin.iter().chain(ray.dir.iter()).all(|c| c.is_finite())
+        let ok = ray
+            .origin
+            .iter()
+            .chain(ray.dir.iter())
+            .all(|c| c.is_finite())
             && ray.dir.iter().any(|&c| c != 0.0);
         if !ok {
             return None;
@@ -89,7 +93,11 @@ impl TravRay {
             }
         });
         let near = [0, 1, 2].map(|a| if idir[a] < 0.0 { a + 3 } else { a });
-        Some(Self { org: ray.origin, idir, near })
+        Some(Self {
+            org: ray.origin,
+            idir,
+            near,
+        })
     }
 }
 
@@ -108,7 +116,10 @@ impl Node4 {
         let (ny, fy) = slab(1);
         let (nz, fz) = slab(2);
         let tn = nx.max(ny).max(nz.max(L::splat(t_min)));
-        let tf = fx.min(fy).min(fz.min(L::splat(t_max))).mul(L::splat(SLAB_SCALE));
+        let tf = fx
+            .min(fy)
+            .min(fz.min(L::splat(t_max)))
+            .mul(L::splat(SLAB_SCALE));
         (tn.le(tf), tn.store())
     }
 }
@@ -133,11 +144,17 @@ impl Bvh4 {
         b
     }
 
-    fn collapse_rec(&mut self, node: &BuildNode, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> u32 {
+    fn collapse_rec(
+        &mut self,
+        node: &BuildNode,
+        tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32),
+    ) -> u32 {
         match node {
             BuildNode::Leaf { start, count, .. } => {
                 let first = self.tris.len();
-                let items: Vec<_> = (*start as usize..(*start + *count) as usize).map(tri).collect();
+                let items: Vec<_> = (*start as usize..(*start + *count) as usize)
+                    .map(tri)
+                    .collect();
                 for chunk in items.chunks(4) {
                     self.tris.push(Tri4::pack(chunk));
                 }
@@ -150,17 +167,29 @@ impl Bvh4 {
                         .iter()
                         .enumerate()
                         .filter(|(_, k)| matches!(k, BuildNode::Inner { .. }))
-                        .max_by(|a, b| a.1.bounds().half_area().total_cmp(&b.1.bounds().half_area()))
+                        .max_by(|a, b| {
+                            a.1.bounds()
+                                .half_area()
+                                .total_cmp(&b.1.bounds().half_area())
+                        })
                         .map(|(i, _)| i);
                     let Some(i) = pick else { break };
-                    let BuildNode::Inner { children: gc, .. } = kids[i] else { break };
+                    let BuildNode::Inner { children: gc, .. } = kids[i] else {
+                        break;
+                    };
                     kids[i] = &gc[0];
                     kids.insert(i + 1, &gc[1]);
                 }
                 let idx = self.nodes.len();
                 self.nodes.push(Node4 {
-                    b: [[f32::INFINITY; 4], [f32::INFINITY; 4], [f32::INFINITY; 4],
-                        [f32::NEG_INFINITY; 4], [f32::NEG_INFINITY; 4], [f32::NEG_INFINITY; 4]],
+                    b: [
+                        [f32::INFINITY; 4],
+                        [f32::INFINITY; 4],
+                        [f32::INFINITY; 4],
+                        [f32::NEG_INFINITY; 4],
+                        [f32::NEG_INFINITY; 4],
+                        [f32::NEG_INFINITY; 4],
+                    ],
                     child: [0; 4],
                 });
                 for (lane, k) in kids.iter().enumerate() {
@@ -182,7 +211,9 @@ impl Bvh4 {
     #[inline]
     pub fn intersect<L: Lanes>(&self, ray: &Ray32) -> Hit32 {
         let mut best = Hit32::MISS;
-        let (Some(root), Some(tr)) = (self.root, TravRay::new(ray)) else { return best };
+        let (Some(root), Some(tr)) = (self.root, TravRay::new(ray)) else {
+            return best;
+        };
         let pre = RayPre::new(ray.origin, ray.dir);
         let t_min = ray.t_min;
         let mut t_max = ray.t_max;
@@ -233,7 +264,12 @@ impl Bvh4 {
                         m &= m - 1;
                         if ts[i] < t_max {
                             t_max = ts[i];
-                            best = Hit32 { t: ts[i], prim: p.prim[i], u: us[i], v: vs[i] };
+                            best = Hit32 {
+                                t: ts[i],
+                                prim: p.prim[i],
+                                u: us[i],
+                                v: vs[i],
+                            };
                         }
                     }
                 }
@@ -256,7 +292,9 @@ impl Bvh4 {
     /// Any hit in `(t_min, t_max)`: stops at the first triangle found.
     #[inline]
     pub fn occluded<L: Lanes>(&self, ray: &Ray32) -> bool {
-        let (Some(root), Some(tr)) = (self.root, TravRay::new(ray)) else { return false };
+        let (Some(root), Some(tr)) = (self.root, TravRay::new(ray)) else {
+            return false;
+        };
         let pre = RayPre::new(ray.origin, ray.dir);
         let mut stack = [0u32; STACK];
         let mut sp = 0usize;

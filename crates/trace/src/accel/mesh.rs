@@ -8,7 +8,7 @@
 //! every thread count.
 
 use super::binary::BinaryBvh;
-use super::build::{build, tree_stats, BuildParams, Box3, PrimRef, TreeStats};
+use super::build::{build, tree_stats, Box3, BuildParams, PrimRef, TreeStats};
 use super::bvh4::{leaf_range, Bvh4, LEAF};
 use super::simd::Scalar4;
 use super::{Hit32, Ray32};
@@ -39,7 +39,10 @@ impl fmt::Display for AccelError {
         match self {
             AccelError::NonFiniteVertex(i) => write!(f, "vertex {i} is not finite"),
             AccelError::IndexOutOfRange { triangle, index } => {
-                write!(f, "triangle {triangle} uses vertex {index}, which does not exist")
+                write!(
+                    f,
+                    "triangle {triangle} uses vertex {index}, which does not exist"
+                )
             }
             AccelError::TooLarge => write!(f, "mesh too large for the BVH node encoding"),
             AccelError::ThreadPool(e) => write!(f, "thread pool: {e}"),
@@ -117,7 +120,10 @@ impl Accel {
         indices: &[[u32; 3]],
         opts: BuildOptions,
     ) -> Result<Self, AccelError> {
-        if let Some(i) = positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        if let Some(i) = positions
+            .iter()
+            .position(|p| !p.iter().all(|c| c.is_finite()))
+        {
             return Err(AccelError::NonFiniteVertex(i));
         }
         let nv = positions.len();
@@ -131,24 +137,38 @@ impl Accel {
         }
         let corners = |i: usize| {
             let [a, b, c] = indices[i];
-            [positions[a as usize], positions[b as usize], positions[c as usize]]
+            [
+                positions[a as usize],
+                positions[b as usize],
+                positions[c as usize],
+            ]
         };
         let prims: Vec<PrimRef> = (0..indices.len())
             .into_par_iter()
             .with_min_len(4096)
             .map(|i| {
                 let [a, b, c] = corners(i).map(Vec3A::from);
-                PrimRef { bounds: Box3 { min: a.min(b).min(c), max: a.max(b).max(c) }, index: i as u32 }
+                PrimRef {
+                    bounds: Box3 {
+                        min: a.min(b).min(c),
+                        max: a.max(b).max(c),
+                    },
+                    index: i as u32,
+                }
             })
             .collect();
         let tree = build(prims, opts.params);
-        let Some(root) = tree.root.as_ref() else { return Ok(Accel::default()) };
+        let Some(root) = tree.root.as_ref() else {
+            return Ok(Accel::default());
+        };
         let tri = |k: usize| {
             let id = tree.order[k];
             (corners(id as usize), id)
         };
         let wide = Bvh4::collapse(root, &tri);
-        let binary = opts.keep_binary.then(|| BinaryBvh::flatten(root, tree.order.len(), &tri));
+        let binary = opts
+            .keep_binary
+            .then(|| BinaryBvh::flatten(root, tree.order.len(), &tri));
         let bounds = Some(root.bounds());
         let stats = opts.stats.then(|| {
             let mut s = AccelStats {
@@ -192,7 +212,12 @@ impl Accel {
             s.wide_sah_cost = cost;
             s
         });
-        Ok(Accel { wide, binary, bounds, stats })
+        Ok(Accel {
+            wide,
+            binary,
+            bounds,
+            stats,
+        })
     }
 
     /// Statistics, when built with [`BuildOptions::stats`].
@@ -239,12 +264,18 @@ impl Accel {
 
     /// Closest hits of a batch, on the current rayon pool (all its threads).
     pub fn intersect(&self, rays: &[Ray32]) -> Vec<Hit32> {
-        rays.par_iter().with_min_len(512).map(|r| self.intersect1(r)).collect()
+        rays.par_iter()
+            .with_min_len(512)
+            .map(|r| self.intersect1(r))
+            .collect()
     }
 
     /// Occlusion of a batch, on the current rayon pool.
     pub fn occluded(&self, rays: &[Ray32]) -> Vec<bool> {
-        rays.par_iter().with_min_len(512).map(|r| self.occluded1(r)).collect()
+        rays.par_iter()
+            .with_min_len(512)
+            .map(|r| self.occluded1(r))
+            .collect()
     }
 
     /// Closest hits of a batch on the calling thread.
@@ -258,7 +289,11 @@ impl Accel {
     }
 
     /// Closest hits on a pool of `threads` threads (1 = the calling thread).
-    pub fn intersect_threads(&self, rays: &[Ray32], threads: usize) -> Result<Vec<Hit32>, AccelError> {
+    pub fn intersect_threads(
+        &self,
+        rays: &[Ray32],
+        threads: usize,
+    ) -> Result<Vec<Hit32>, AccelError> {
         if threads <= 1 {
             return Ok(self.intersect_serial(rays));
         }
@@ -266,7 +301,11 @@ impl Accel {
     }
 
     /// Occlusion on a pool of `threads` threads (1 = the calling thread).
-    pub fn occluded_threads(&self, rays: &[Ray32], threads: usize) -> Result<Vec<bool>, AccelError> {
+    pub fn occluded_threads(
+        &self,
+        rays: &[Ray32],
+        threads: usize,
+    ) -> Result<Vec<bool>, AccelError> {
         if threads <= 1 {
             return Ok(self.occluded_serial(rays));
         }

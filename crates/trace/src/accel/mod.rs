@@ -41,12 +41,22 @@ pub struct Ray32 {
 impl Ray32 {
     /// A ray over `(0, ∞)`.
     pub const fn new(origin: [f32; 3], dir: [f32; 3]) -> Self {
-        Self { origin, dir, t_min: 0.0, t_max: f32::INFINITY }
+        Self {
+            origin,
+            dir,
+            t_min: 0.0,
+            t_max: f32::INFINITY,
+        }
     }
 
     /// A ray over `(t_min, t_max)`.
     pub const fn with_range(origin: [f32; 3], dir: [f32; 3], t_min: f32, t_max: f32) -> Self {
-        Self { origin, dir, t_min, t_max }
+        Self {
+            origin,
+            dir,
+            t_min,
+            t_max,
+        }
     }
 }
 
@@ -66,7 +76,12 @@ pub struct Hit32 {
 
 impl Hit32 {
     /// The miss record.
-    pub const MISS: Hit32 = Hit32 { t: f32::INFINITY, prim: u32::MAX, u: 0.0, v: 0.0 };
+    pub const MISS: Hit32 = Hit32 {
+        t: f32::INFINITY,
+        prim: u32::MAX,
+        u: 0.0,
+        v: 0.0,
+    };
 
     /// True for a hit.
     pub fn is_hit(&self) -> bool {

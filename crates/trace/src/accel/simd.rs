@@ -98,7 +98,12 @@ pub struct Scalar4(pub [f32; 4]);
 impl Scalar4 {
     #[inline(always)]
     fn zip(self, o: Self, f: impl Fn(f32, f32) -> f32) -> Self {
-        Scalar4([f(self.0[0], o.0[0]), f(self.0[1], o.0[1]), f(self.0[2], o.0[2]), f(self.0[3], o.0[3])])
+        Scalar4([
+            f(self.0[0], o.0[0]),
+            f(self.0[1], o.0[1]),
+            f(self.0[2], o.0[2]),
+            f(self.0[3], o.0[3]),
+        ])
     }
     #[inline(always)]
     fn mask(self, o: Self, f: impl Fn(f32, f32) -> bool) -> u32 {

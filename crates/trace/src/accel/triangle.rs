@@ -113,7 +113,11 @@ pub fn intersect_triangle(
     if !(t > t_min && t < t_max) {
         return None;
     }
-    Some(TriHit { t, u: v / det, v: w / det })
+    Some(TriHit {
+        t,
+        u: v / det,
+        v: w / det,
+    })
 }
 
 /// Four triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids.
@@ -133,7 +137,11 @@ impl Tri4 {
     /// Packs up to four triangles.
     pub fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
         debug_assert!(!tris.is_empty() && tris.len() <= 4);
-        let mut t = Tri4 { v: [[[0.0; 4]; 3]; 3], prim: [u32::MAX; 4], valid: 0 };
+        let mut t = Tri4 {
+            v: [[[0.0; 4]; 3]; 3],
+            prim: [u32::MAX; 4],
+            valid: 0,
+        };
         for lane in 0..4 {
             let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
             for (vi, p) in tri.iter().enumerate() {
@@ -152,14 +160,27 @@ impl Tri4 {
     /// Vertex `vi` of lane `lane`.
     #[inline]
     pub fn vertex(&self, lane: usize, vi: usize) -> [f32; 3] {
-        [self.v[vi][0][lane], self.v[vi][1][lane], self.v[vi][2][lane]]
+        [
+            self.v[vi][0][lane],
+            self.v[vi][1][lane],
+            self.v[vi][2][lane],
+        ]
     }
 
     /// Bit mask of lanes hit with `t_min < t < t_max`, and the lanes' `t, u, v`.
     #[inline(always)]
-    pub fn intersect<L: Lanes>(&self, pre: &RayPre, t_min: f32, t_max: f32) -> (u32, [f32; 4], [f32; 4], [f32; 4]) {
+    pub fn intersect<L: Lanes>(
+        &self,
+        pre: &RayPre,
+        t_min: f32,
+        t_max: f32,
+    ) -> (u32, [f32; 4], [f32; 4], [f32; 4]) {
         let [kx, ky, kz] = pre.k;
-        let (ox, oy, oz) = (L::splat(pre.org[kx]), L::splat(pre.org[ky]), L::splat(pre.org[kz]));
+        let (ox, oy, oz) = (
+            L::splat(pre.org[kx]),
+            L::splat(pre.org[ky]),
+            L::splat(pre.org[kz]),
+        );
         let (sx, sy, sz) = (L::splat(pre.s[0]), L::splat(pre.s[1]), L::splat(pre.s[2]));
         let proj = |vi: usize| {
             let z = L::load(&self.v[vi][kz]).sub(oz);
@@ -180,7 +201,10 @@ impl Tri4 {
         let neg = u.lt(zero) | v.lt(zero) | w.lt(zero);
         let pos = zero.lt(u) | zero.lt(v) | zero.lt(w);
         let det = u.add(v).add(w);
-        let tt = u.mul(sz.mul(az)).add(v.mul(sz.mul(bz))).add(w.mul(sz.mul(cz)));
+        let tt = u
+            .mul(sz.mul(az))
+            .add(v.mul(sz.mul(bz)))
+            .add(w.mul(sz.mul(cz)));
         let t = tt.div(det);
         let in_range = L::splat(t_min).lt(t) & t.lt(L::splat(t_max));
         let mut mask = self.valid & !(neg & pos) & !det.eq(zero) & in_range & !needs_f64;

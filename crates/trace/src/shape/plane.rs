@@ -13,8 +13,18 @@ use glam::DVec3;
 /// A plane n·x = D with unit normal n; its geometric normal is the given normal (or (A,B,C)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plane {
+    /// The unit normal.
     normal: DVec3,
+    /// n·x = d with the unit normal.
     d: f64,
+    /// The normal as given, rescaled by a power of two (exactly): the intersection uses it
+    /// so that t = (D − n·o)/(n·d) carries no normalisation rounding (a ray parallel to the
+    /// plane in exact arithmetic stays parallel).
+    raw: DVec3,
+    /// D for `raw`.
+    raw_d: f64,
+    /// 1/|raw|.
+    inv_len: f64,
 }
 
 impl Plane {
@@ -22,11 +32,23 @@ impl Plane {
     pub fn from_normal_point(normal: DVec3, point: DVec3) -> Result<Self, ShapeError> {
         check_finite(&[normal, point])?;
         let n = unit_normal(normal)?;
-        let d = n.dot(point);
-        if !d.is_finite() {
+        let raw = pow2_rescale(normal);
+        Self::build(n, raw, raw.dot(point))
+    }
+
+    fn build(n: DVec3, raw: DVec3, raw_d: f64) -> Result<Self, ShapeError> {
+        let len = raw.length();
+        let d = raw_d / len;
+        if !(d.is_finite() && raw_d.is_finite() && len.is_finite()) {
             return Err(ShapeError::NonFinite);
         }
-        Ok(Self { normal: n, d })
+        Ok(Self {
+            normal: n,
+            d,
+            raw,
+            raw_d,
+            inv_len: 1.0 / len,
+        })
     }
 
     /// The plane Ax + By + Cz = D from `[A, B, C, D]`; its normal is (A, B, C).
@@ -36,18 +58,13 @@ impl Plane {
         }
         let raw = DVec3::new(c[0], c[1], c[2]);
         let n = unit_normal(raw)?;
-        // Divide by the same length the normal was divided by.
-        let len = raw.length();
-        let d = if len.is_finite() && len > 0.0 {
-            c[3] / len
+        let scale = pow2_rescale(raw).x / raw.x;
+        let scale = if scale.is_finite() && scale != 0.0 {
+            scale
         } else {
-            let s = raw.abs().max_element();
-            c[3] / s / (raw / s).length()
+            pow2_rescale(raw).abs().max_element() / raw.abs().max_element()
         };
-        if !d.is_finite() {
-            return Err(ShapeError::NonFinite);
-        }
-        Ok(Self { normal: n, d })
+        Self::build(n, raw * scale, c[3] * scale)
     }
 
     /// The unit normal.
@@ -62,8 +79,29 @@ impl Plane {
 
     #[inline]
     fn hit_t(&self, ray: &Ray) -> f64 {
-        (self.d - self.normal.dot(ray.origin)) / self.normal.dot(ray.dir)
+        (self.raw_d - self.raw.dot(ray.origin)) / self.raw.dot(ray.dir)
     }
+}
+
+/// `n` multiplied by the power of two that brings its largest component into [1, 2): exact.
+fn pow2_rescale(n: DVec3) -> DVec3 {
+    let m = n.abs().max_element();
+    let e = m.log2().floor() as i32;
+    let mut s = 1.0f64;
+    // 2^−e built in steps so that neither factor overflows
+    let mut k = -e;
+    while k > 0 {
+        let step = k.min(1000);
+        s *= 2f64.powi(step);
+        k -= step;
+    }
+    let mut r = n * s;
+    while k < 0 {
+        let step = (-k).min(1000);
+        r *= 2f64.powi(-step);
+        k += step;
+    }
+    r
 }
 
 /// Normalises a normal, rescaling first so that tiny or huge finite inputs work.
@@ -75,15 +113,23 @@ pub(crate) fn unit_normal(n: DVec3) -> Result<DVec3, ShapeError> {
     (n / s).try_normalize().ok_or(ShapeError::ZeroNormal)
 }
 
-/// The point of the ray at `t`, projected onto the plane n·x = d, and its error bound.
+/// The point of the ray at `t`, projected onto the plane raw·x = raw_d (unit normal `n`,
+/// `inv_len` = 1/|raw|), and its per-axis error bound.
 #[inline]
-pub(crate) fn plane_point(ray: &Ray, t: f64, n: DVec3, d: f64) -> (DVec3, DVec3) {
+pub(crate) fn plane_point(
+    ray: &Ray,
+    t: f64,
+    n: DVec3,
+    raw: DVec3,
+    raw_d: f64,
+    inv_len: f64,
+) -> (DVec3, DVec3) {
     let p = ray.at(t);
-    let s = n.dot(p) - d;
+    let s = (raw.dot(p) - raw_d) * inv_len;
     let point = p - n * s;
-    // |n·p − d| is bounded by γ4(Σ|n_i p_i| + |d|) after projection; per axis, allow that
-    // plus the rounding of the subtraction itself.
-    let e = gamma(8) * (n.abs().dot(point.abs()) + d.abs());
+    // The residual distance to the plane is bounded by γ4(Σ|raw_i p_i| + |raw_d|)/|raw| plus
+    // the rounding of the projection; doubled for margin, spread over every axis.
+    let e = gamma(8) * (raw.abs().dot(point.abs()) + raw_d.abs()) * inv_len;
     let point_error = DVec3::splat(e) + gamma(2) * point.abs();
     (point, point_error)
 }
@@ -114,7 +160,8 @@ impl Shape for Plane {
     }
 
     fn surface(&self, ray: &Ray, hit: &Hit) -> Surface {
-        let (point, point_error) = plane_point(ray, hit.t, self.normal, self.d);
+        let (point, point_error) =
+            plane_point(ray, hit.t, self.normal, self.raw, self.raw_d, self.inv_len);
         Surface {
             point,
             geometric_normal: self.normal,
@@ -135,7 +182,7 @@ mod tests {
         assert_eq!(a.offset(), 2.0);
         let b =
             Plane::from_normal_point(DVec3::new(0.0, 5.0, 0.0), DVec3::new(3.0, 2.0, 1.0)).unwrap();
-        assert_eq!(a, b);
+        assert_eq!((a.normal(), a.offset()), (b.normal(), b.offset()));
         assert_eq!(
             Plane::from_coefficients([0.0, 0.0, 0.0, 1.0]),
             Err(ShapeError::ZeroNormal)

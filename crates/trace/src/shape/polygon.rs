@@ -194,7 +194,7 @@ impl Shape for Polygon {
     }
 
     fn surface(&self, ray: &Ray, hit: &Hit) -> Surface {
-        let (point, point_error) = plane_point(ray, hit.t, self.normal, self.d);
+        let (point, point_error) = plane_point(ray, hit.t, self.normal, self.normal, self.d, 1.0);
         Surface {
             point,
             geometric_normal: self.normal,

@@ -19,7 +19,7 @@ use toml::Spanned;
 
 /// The largest image, in pixels (width × height): 2^26, an 8192 × 8192 image, whose
 /// linear float buffer is 768 MiB.
-pub const MAX_PIXELS: u64 = 1 << 26;
+pub const MAX_PIXELS: u64 = scanray_trace::render::MAX_PIXELS;
 /// The largest number of samples per pixel.
 pub const MAX_SAMPLES: u32 = 1 << 16;
 /// The largest `max_depth` (reflection and refraction recursion).

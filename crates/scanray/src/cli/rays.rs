@@ -1,12 +1,161 @@
-//! `scanray rays` (being built; see ARCHITECTURE.md).
+//! `scanray rays`: batch ray queries against a triangle mesh, for scripts.
+//!
+//! Input `--rays`: an N×6 float32 (or float64) `.npy` array, rows `ox oy oz dx dy dz`.
+//! Output `--out`: N×4 float32, rows `t prim u v` (`t = inf`, `prim = -1`, `u = v = 0` on a
+//! miss); with `--occluded`, N×1 float32 of 1.0 (occluded in `(0, ∞)`) or 0.0. Build and
+//! intersection times (I/O excluded) go to stderr, with `--stats` the BVH statistics.
 
+use super::output::write_atomic;
 use super::CliError;
+use scanray_trace::accel::{mesh::pool, Accel, BuildOptions, Hit32, Ray32};
+use std::path::PathBuf;
+use std::time::Instant;
 
 /// Arguments of `scanray rays`.
 #[derive(Debug, clap::Args)]
-pub struct RaysArgs {}
+pub struct RaysArgs {
+    /// Triangle mesh (.obj or .ply).
+    #[arg(long)]
+    pub mesh: PathBuf,
+    /// Rays: N×6 float32 .npy (origin, direction).
+    #[arg(long)]
+    pub rays: PathBuf,
+    /// Output .npy: N×4 float32 hits (t, prim, u, v), or N×1 with --occluded.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Threads for building and tracing (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Answer occlusion (any hit) instead of closest hit.
+    #[arg(long)]
+    pub occluded: bool,
+    /// Print BVH statistics and SAH costs.
+    #[arg(long)]
+    pub stats: bool,
+}
+
+fn read_rays(path: &PathBuf) -> Result<Vec<Ray32>, CliError> {
+    let err = |e: &dyn std::fmt::Display| CliError(format!("{}: {e}", path.display()));
+    let bytes = std::fs::read(path).map_err(|e| err(&e))?;
+    let npy = npyz::NpyFile::new(&bytes[..]).map_err(|e| err(&e))?;
+    let shape = npy.shape().to_vec();
+    if shape.len() != 2 || shape[1] != 6 {
+        return Err(err(&format!(
+            "expected an N×6 array, found shape {shape:?}"
+        )));
+    }
+    if npy.order() != npyz::Order::C {
+        return Err(err(&"expected a C-ordered array (numpy's default)"));
+    }
+    let data: Vec<f32> = match npy.dtype() {
+        npyz::DType::Plain(t) if t.type_char() == npyz::TypeChar::Float && t.size_field() == 4 => {
+            npy.into_vec::<f32>().map_err(|e| err(&e))?
+        }
+        npyz::DType::Plain(t) if t.type_char() == npyz::TypeChar::Float && t.size_field() == 8 => {
+            npy.into_vec::<f64>()
+                .map_err(|e| err(&e))?
+                .into_iter()
+                .map(|x| x as f32)
+                .collect()
+        }
+        d => {
+            return Err(err(&format!(
+                "expected float32 rays, found dtype {}",
+                d.descr()
+            )))
+        }
+    };
+    Ok(data
+        .chunks_exact(6)
+        .map(|r| Ray32::new([r[0], r[1], r[2]], [r[3], r[4], r[5]]))
+        .collect())
+}
+
+fn npy_bytes(data: &[f32], shape: &[u64]) -> Result<Vec<u8>, CliError> {
+    use npyz::WriterBuilder;
+    let mut buf = Vec::with_capacity(data.len() * 4 + 128);
+    let mut w = npyz::WriteOptions::new()
+        .default_dtype()
+        .shape(shape)
+        .writer(&mut buf)
+        .begin_nd()?;
+    w.extend(data.iter().copied())?;
+    w.finish()?;
+    Ok(buf)
+}
 
 /// Runs `scanray rays`.
-pub fn run(_args: RaysArgs) -> Result<(), CliError> {
-    Err(CliError("'scanray rays' is not built yet".into()))
+pub fn run(args: RaysArgs) -> Result<(), CliError> {
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if threads == 0 {
+        return Err(CliError("--threads must be at least 1".into()));
+    }
+    let mesh = scanray_mesh::load(&args.mesh)?;
+    for w in &mesh.warnings {
+        eprintln!("scanray: warning: {w}");
+    }
+    let rays = read_rays(&args.rays)?;
+    let pool = pool(threads).map_err(|e| CliError(e.to_string()))?;
+    let opts = BuildOptions {
+        stats: args.stats,
+        ..Default::default()
+    };
+
+    let t0 = Instant::now();
+    let accel = pool
+        .install(|| Accel::build_with(&mesh.positions, &mesh.indices, opts))
+        .map_err(|e| CliError(format!("{}: {e}", args.mesh.display())))?;
+    let build = t0.elapsed();
+    if let Some(s) = accel.stats() {
+        eprintln!("{s}");
+    }
+
+    let t1 = Instant::now();
+    let (data, shape) = if args.occluded {
+        let occ = if threads == 1 {
+            accel.occluded_serial(&rays)
+        } else {
+            pool.install(|| accel.occluded(&rays))
+        };
+        let data: Vec<f32> = occ.iter().map(|&o| if o { 1.0 } else { 0.0 }).collect();
+        (data, [rays.len() as u64, 1])
+    } else {
+        let hits = if threads == 1 {
+            accel.intersect_serial(&rays)
+        } else {
+            pool.install(|| accel.intersect(&rays))
+        };
+        let data: Vec<f32> = hits
+            .iter()
+            .flat_map(|h: &Hit32| {
+                if h.is_hit() {
+                    [h.t, h.prim as f32, h.u, h.v]
+                } else {
+                    [f32::INFINITY, -1.0, 0.0, 0.0]
+                }
+            })
+            .collect();
+        (data, [rays.len() as u64, 4])
+    };
+    let trace = t1.elapsed();
+    let n = rays.len() as f64;
+    eprintln!(
+        "build: {:.3} ms ({} triangles, {threads} threads)",
+        build.as_secs_f64() * 1e3,
+        mesh.indices.len()
+    );
+    eprintln!(
+        "intersect: {:.3} ms for {} rays ({:.3} Mrays/s, {})",
+        trace.as_secs_f64() * 1e3,
+        rays.len(),
+        n / trace.as_secs_f64().max(1e-12) / 1e6,
+        if args.occluded {
+            "occluded"
+        } else {
+            "closest hit"
+        }
+    );
+    write_atomic(&args.out, &npy_bytes(&data, &shape)?)
 }

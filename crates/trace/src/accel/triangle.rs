@@ -145,8 +145,8 @@ impl Tri4 {
         for lane in 0..4 {
             let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
             for (vi, p) in tri.iter().enumerate() {
-                for axis in 0..3 {
-                    t.v[vi][axis][lane] = p[axis];
+                for (axis, &c) in p.iter().enumerate() {
+                    t.v[vi][axis][lane] = c;
                 }
             }
             if lane < tris.len() {

@@ -1,0 +1,227 @@
+#!/usr/bin/env python3
+"""scanray vs Embree (through embreex) on the same rays, in one run.
+
+    python3 bench/vs_embree.py [--quick]
+
+Installs numpy, trimesh and embreex with pip when missing, builds `scanray` in release
+mode, and for each mesh (Stanford bunny, armadillo; skipped with a message when the file
+is absent) generates with a fixed seed:
+  * primary: 640x480 pinhole camera rays framing the mesh (one per pixel centre);
+  * incoherent: 1M rays, origins uniform on the bounding sphere, directions toward uniform
+    random points inside the bounding box;
+  * shadow: from every primary hit (Embree's), offset 1e-4 x radius along the normal facing
+    the light, toward a point light outside the bounding sphere.
+Both engines trace the same float32 rays. Reported: hit/miss agreement, max relative |dt|
+over common hits, primitive agreement, Mrays/s single-threaded (both pinned to CPU 0 with
+sched_setaffinity / taskset, so like is compared with like) and on all threads, and build
+time. embreex calls rtcIntersect1 in a loop on the calling thread, so its queries run on one
+thread whatever the core count (its build uses TBB's worker threads: measured both pinned
+and unpinned). scanray's times are the ones it prints itself (I/O excluded).
+"""
+import importlib
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.join(os.path.dirname(ROOT), "shared", "data", "meshes")
+if not os.path.isdir(DATA):
+    DATA = "/work/shared/data/meshes"
+MESHES = [
+    ("bunny", os.path.join(DATA, "stanford-bunny", "bun_zipper.ply")),
+    ("armadillo", os.path.join(DATA, "armadillo", "Armadillo.ply")),
+]
+SEED = 20131213
+REPEATS = 3
+
+
+def ensure(pkgs):
+    missing = []
+    for mod, pip_name in pkgs:
+        try:
+            importlib.import_module(mod)
+        except ImportError:
+            missing.append(pip_name)
+    if missing:
+        print(f"installing {' '.join(missing)} with pip ...", file=sys.stderr)
+        subprocess.check_call([sys.executable, "-m", "pip", "install", "--quiet", *missing])
+
+
+ensure([("numpy", "numpy"), ("trimesh", "trimesh"), ("embreex", "embreex")])
+import numpy as np  # noqa: E402
+import trimesh  # noqa: E402
+from embreex import mesh_construction, rtcore_scene  # noqa: E402
+
+ALL_CPUS = sorted(os.sched_getaffinity(0))
+
+
+def build_scanray():
+    target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
+    subprocess.check_call(["cargo", "build", "--release", "-q", "-p", "scanray"], cwd=ROOT)
+    return os.path.join(target, "release", "scanray")
+
+
+def normalize(v):
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def primary_rays(lo, hi, w=640, h=480, fov=40.0):
+    c = (lo + hi) / 2
+    r = np.linalg.norm(hi - lo) / 2
+    dist = r / np.sin(np.radians(fov) / 2) * 0.9
+    eye = c + np.array([0.0, 0.0, dist])
+    half_h = np.tan(np.radians(fov) / 2)
+    half_w = half_h * w / h
+    ys, xs = np.mgrid[0:h, 0:w]
+    px = (2 * (xs + 0.5) / w - 1) * half_w
+    py = (1 - 2 * (ys + 0.5) / h) * half_h
+    d = np.stack([px.ravel(), py.ravel(), -np.ones(w * h)], axis=1)
+    o = np.broadcast_to(eye, d.shape)
+    return o.astype(np.float32), normalize(d).astype(np.float32)
+
+
+def incoherent_rays(lo, hi, rng, n=1_000_000):
+    c = (lo + hi) / 2
+    r = np.linalg.norm(hi - lo) / 2
+    o = c + r * normalize(rng.normal(size=(n, 3)))
+    target = lo + (hi - lo) * rng.random((n, 3))
+    return o.astype(np.float32), normalize(target - o).astype(np.float32)
+
+
+def shadow_rays(o, d, hits, verts, faces, lo, hi):
+    c = (lo + hi) / 2
+    r = np.linalg.norm(hi - lo) / 2
+    light = c + np.array([1.5, 2.0, 1.0]) * r
+    m = hits["primID"] >= 0
+    p = o[m].astype(np.float64) + d[m] * hits["tfar"][m, None]
+    tri = verts[faces[hits["primID"][m]]].astype(np.float64)
+    n = normalize(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]))
+    to_light = light - p
+    n *= np.sign(np.sum(n * to_light, axis=1))[:, None]
+    so = p + n * (1e-4 * r)
+    return so.astype(np.float32), (light - so).astype(np.float32)
+
+
+def embree_build(verts, faces):
+    t0 = time.perf_counter()
+    scene = rtcore_scene.EmbreeScene()
+    mesh_construction.TriangleMesh(scene, verts, faces)
+    scene.run(np.zeros((1, 3), np.float32), np.ones((1, 3), np.float32))  # commits (builds)
+    return scene, time.perf_counter() - t0
+
+
+def embree_trace(scene, o, d, occluded):
+    best, out = float("inf"), None
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        if occluded:
+            out = scene.run(o, d, query="OCCLUDED")
+        else:
+            out = scene.run(o, d, output=1)
+        best = min(best, time.perf_counter() - t0)
+    return out, best
+
+
+def scanray_run(exe, mesh, o, d, occluded, threads, tmp):
+    rays = os.path.join(tmp, "rays.npy")
+    out = os.path.join(tmp, "hits.npy")
+    np.save(rays, np.concatenate([o, d], axis=1).astype(np.float32))
+    cmd = [exe, "rays", "--mesh", mesh, "--rays", rays, "--out", out, "--threads", str(threads)]
+    if occluded:
+        cmd.append("--occluded")
+    if threads == 1:
+        cmd = ["taskset", "-c", str(ALL_CPUS[0])] + cmd
+    best_i, best_b, res = float("inf"), float("inf"), None
+    for _ in range(REPEATS):
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            raise SystemExit(f"scanray failed: {p.stderr.strip()}")
+        b = float(re.search(r"build: ([0-9.]+) ms", p.stderr).group(1)) / 1e3
+        i = float(re.search(r"intersect: ([0-9.]+) ms", p.stderr).group(1)) / 1e3
+        best_b, best_i = min(best_b, b), min(best_i, i)
+        res = np.load(out)
+    return res, best_b, best_i
+
+
+def compare(eh, sh):
+    e_hit = eh["primID"] >= 0
+    s_hit = np.isfinite(sh[:, 0])
+    agree = np.mean(e_hit == s_hit)
+    both = e_hit & s_hit
+    rel = np.abs(eh["tfar"][both] - sh[both, 0]) / np.maximum(np.abs(eh["tfar"][both]), 1e-30)
+    prim = np.mean(eh["primID"][both] == sh[both, 1].astype(np.int64)) if both.any() else 1.0
+    return agree, (rel.max() if rel.size else 0.0), prim, int((e_hit != s_hit).sum())
+
+
+def main():
+    quick = "--quick" in sys.argv
+    exe = build_scanray()
+    rng = np.random.default_rng(SEED)
+    rows, builds = [], []
+    print(f"CPUs available: {len(ALL_CPUS)}; embreex queries are single-threaded (rtcIntersect1 loop)")
+    for name, path in MESHES:
+        if not os.path.exists(path):
+            print(f"skipping {name}: {path} not found")
+            continue
+        tm = trimesh.load(path, process=False)
+        verts = np.asarray(tm.vertices, dtype=np.float32)
+        faces = np.asarray(tm.faces, dtype=np.int32)
+        lo, hi = verts.min(axis=0).astype(np.float64), verts.max(axis=0).astype(np.float64)
+        os.sched_setaffinity(0, {ALL_CPUS[0]})
+        scene1, eb1 = embree_build(verts, faces)
+        os.sched_setaffinity(0, set(ALL_CPUS))
+        _, eball = embree_build(verts, faces)
+        po, pd = primary_rays(lo, hi)
+        io_, id_ = incoherent_rays(lo, hi, rng, 100_000 if quick else 1_000_000)
+        with tempfile.TemporaryDirectory() as tmp:
+            os.sched_setaffinity(0, {ALL_CPUS[0]})
+            e_prim, _ = embree_trace(scene1, po, pd, False)
+            so, sd = shadow_rays(po, pd, e_prim, verts, faces, lo, hi)
+            os.sched_setaffinity(0, set(ALL_CPUS))
+            sb1 = sball = None
+            for kind, o, d, occ in [("primary", po, pd, False), ("incoherent", io_, id_, False),
+                                    ("shadow", so, sd, True)]:
+                os.sched_setaffinity(0, {ALL_CPUS[0]})
+                eh, et = embree_trace(scene1, o, d, occ)
+                os.sched_setaffinity(0, set(ALL_CPUS))
+                sh1, b1, st1 = scanray_run(exe, path, o, d, occ, 1, tmp)
+                shn, bn, stn = scanray_run(exe, path, o, d, occ, len(ALL_CPUS), tmp)
+                sb1 = b1 if sb1 is None else min(sb1, b1)
+                sball = bn if sball is None else min(sball, bn)
+                assert np.array_equal(sh1, shn, equal_nan=True), "thread count changed results"
+                if occ:
+                    e_occ = eh >= 0
+                    s_occ = sh1[:, 0] > 0.5
+                    agree, rel, prim, dis = np.mean(e_occ == s_occ), float("nan"), float("nan"), int((e_occ != s_occ).sum())
+                else:
+                    agree, rel, prim, dis = compare(eh, sh1)
+                n = len(o)
+                rows.append((name, kind, n, n / et / 1e6, n / st1 / 1e6, n / stn / 1e6, agree, dis, rel, prim))
+        builds.append((name, len(faces), eb1 * 1e3, eball * 1e3, sb1 * 1e3, sball * 1e3))
+
+    print()
+    print("| mesh | rays | count | Embree 1T Mrays/s | scanray 1T Mrays/s | ratio 1T | scanray all-T Mrays/s "
+          "| hit/miss agreement | disagreeing rays | max rel abs(dt) | same prim |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for name, kind, n, e, s1, sn, agree, dis, rel, prim in rows:
+        rel_s = "–" if np.isnan(rel) else f"{rel:.2e}"
+        prim_s = "–" if np.isnan(prim) else f"{100 * prim:.3f}%"
+        print(f"| {name} | {kind} | {n} | {e:.2f} | {s1:.2f} | {s1 / e:.2f} | {sn:.2f} | {100 * agree:.4f}% "
+              f"| {dis} | {rel_s} | {prim_s} |")
+    print()
+    print("| mesh | triangles | Embree build 1T ms | Embree build all-T ms | scanray build 1T ms "
+          "| scanray build all-T ms | scanray/Embree 1T |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for name, nt, e1, en, s1, sn in builds:
+        print(f"| {name} | {nt} | {e1:.1f} | {en:.1f} | {s1:.1f} | {sn:.1f} | {s1 / e1:.2f} |")
+    ok = all(r[6] >= 0.9999 and (np.isnan(r[8]) or r[8] <= 1e-4) for r in rows)
+    print()
+    print("agreement >= 99.99% and max rel dt <= 1e-4:", "PASS" if ok else "FAIL")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -22,14 +22,19 @@
 //!
 //! **Shading** ([`shade`]). At the closest hit P (t > 0) with unit normal N flipped so that
 //! N·D < 0, V = −D and material (C, k_a, k_d, k_s, n, k_r, k_t, ior):
+//!
+//! ```text
 //! I = k_a·C∘I_a + Σ_unshadowed [k_d·C∘I_L·max(0, N·L) + k_s·I_L·max(0, R·V)^n]
-//! + k_r·trace(reflect(D)) + k_t·trace(refract(D)), with R = 2(N·L)N − L and the specular
-//! term only where N·L > 0. Point lights (L = normalize(pos − P)) are shadowed by any hit on
-//! the open segment to them, directional lights (L = −normalize(direction)) by any hit;
-//! every object occludes. No distance falloff; a miss is the background. Reflection and
-//! refraction recurse while depth < max_depth (camera rays have depth 0; at depth =
-//! max_depth both terms are 0). Snell's law uses η = 1/ior entering (geometric normal · D < 0)
-//! and η = ior leaving; total internal reflection reflects.
+//!     + k_r·trace(reflect(D)) + k_t·trace(refract(D)),      R = 2(N·L)N − L
+//! ```
+//!
+//! The specular term counts only where N·L > 0. Point lights (L = normalize(pos − P)) are
+//! shadowed by any hit on the open segment to them, directional lights
+//! (L = −normalize(direction)) by any hit; every object occludes. No distance falloff; a
+//! miss is the background. Reflection and refraction recurse while depth < max_depth
+//! (camera rays have depth 0; at depth = max_depth both terms are 0). Snell's law uses
+//! η = 1/ior entering (geometric normal · D < 0) and η = ior leaving; total internal
+//! reflection reflects.
 //!
 //! **Geometric normals**: outward for spheres and boxes; the given normal or (A, B, C) for
 //! planes; (b−a)×(c−a) for triangles; Newell's normal in vertex order for polygons.

@@ -113,7 +113,7 @@ impl<'a> Tracer<'a> {
                 PreparedLight::Directional { to_light, color } => (to_light, color),
             };
             let ndl = n.dot(l);
-            if !(ndl > 0.0) {
+            if ndl <= 0.0 || ndl.is_nan() {
                 continue;
             }
             let origin = offset_ray_origin(p, err, ng, l);

@@ -3,16 +3,18 @@
 //! [`SceneIntersector`] answers the two queries the renderer asks — the closest hit in an
 //! interval ([`SceneIntersector::closest`]) and whether any hit lies in an interval
 //! ([`SceneIntersector::any_hit`], for shadow rays) — over a slice of [`Object`]s. Today it is
-//! a linear loop with a slab pre-test against each bounded object's [`Aabb`] (unbounded
-//! objects such as planes are tested directly); a BVH can replace the inside without changing
-//! this interface.
+//! a linear loop in object order: the small analytic primitives (sphere, plane, triangle,
+//! box; see [`Shape::as_primitive`]) are stored by value and tested with static dispatch,
+//! and other shapes (polygons, meshes) get a slab pre-test against their [`Aabb`] before
+//! their dynamic call. A BVH can replace the inside without changing this interface.
 //!
-//! Invariant: results do not depend on evaluation order beyond ties — for equal `t`, the
-//! object with the lower index wins — so any acceleration structure must keep that rule to
-//! keep images bit-identical.
+//! Invariant: the closest hit is the one with the least `t`, and for equal `t` the object
+//! with the lower index wins (the loop shrinks `t_max` to each hit's `t` and the test is
+//! strict), so any acceleration structure must keep that rule to keep images identical.
 
 use crate::scene::Object;
-use crate::{Aabb, Hit, Ray};
+use crate::shape::Primitive;
+use crate::{Aabb, Hit, Ray, Shape};
 
 /// The closest hit of a ray: which object, and the shape's hit record.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,34 +67,72 @@ impl BoundsRay {
     }
 }
 
+/// One object as the intersector stores it: small analytic primitives by value (static
+/// dispatch, no bounds pre-test: their own test is as cheap), anything else behind its
+/// trait object with a bounds pre-test.
+#[derive(Debug, Clone)]
+enum Entry<'a> {
+    Prim(Primitive),
+    Dyn(&'a dyn Shape, Aabb),
+}
+
+impl Entry<'_> {
+    #[inline]
+    fn intersect(&self, ray: &Ray, br: &BoundsRay, t_min: f64, t_max: f64) -> Option<Hit> {
+        match self {
+            Entry::Prim(Primitive::Sphere(s)) => s.intersect(ray, t_min, t_max),
+            Entry::Prim(Primitive::Plane(s)) => s.intersect(ray, t_min, t_max),
+            Entry::Prim(Primitive::Triangle(s)) => s.intersect(ray, t_min, t_max),
+            Entry::Prim(Primitive::AxisBox(s)) => s.intersect(ray, t_min, t_max),
+            Entry::Dyn(s, b) => {
+                if b.is_finite() && !br.overlaps(b, t_min, t_max) {
+                    return None;
+                }
+                s.intersect(ray, t_min, t_max)
+            }
+        }
+    }
+
+    #[inline]
+    fn hits_any(&self, ray: &Ray, br: &BoundsRay, t_min: f64, t_max: f64) -> bool {
+        match self {
+            Entry::Prim(Primitive::Sphere(s)) => s.hits_any(ray, t_min, t_max),
+            Entry::Prim(Primitive::Plane(s)) => s.hits_any(ray, t_min, t_max),
+            Entry::Prim(Primitive::Triangle(s)) => s.hits_any(ray, t_min, t_max),
+            Entry::Prim(Primitive::AxisBox(s)) => s.hits_any(ray, t_min, t_max),
+            Entry::Dyn(s, b) => {
+                (!b.is_finite() || br.overlaps(b, t_min, t_max)) && s.hits_any(ray, t_min, t_max)
+            }
+        }
+    }
+}
+
 /// Closest-hit and any-hit queries over a scene's objects.
 #[derive(Debug, Clone)]
 pub struct SceneIntersector<'a> {
     objects: &'a [Object],
-    /// Bounded objects and their bounds, in index order.
-    bounded: Vec<(Aabb, usize)>,
-    /// Objects with infinite or non-finite bounds, in index order.
-    unbounded: Vec<usize>,
+    /// Every object with an empty-bounds object left out, in index order.
+    entries: Vec<(Entry<'a>, usize)>,
 }
 
 impl<'a> SceneIntersector<'a> {
     /// Builds the intersector (computes every object's bounds once).
     pub fn new(objects: &'a [Object]) -> Self {
-        let mut bounded = Vec::new();
-        let mut unbounded = Vec::new();
+        let mut entries = Vec::with_capacity(objects.len());
         for (i, o) in objects.iter().enumerate() {
-            let b = o.shape.bounds();
-            if b.is_finite() && !b.is_empty() {
-                bounded.push((b, i));
-            } else if !b.is_empty() || !b.is_finite() {
-                unbounded.push(i);
-            }
+            let e = match o.shape.as_primitive() {
+                Some(p) => Entry::Prim(p),
+                None => {
+                    let b = o.shape.bounds();
+                    if b.is_finite() && b.is_empty() {
+                        continue; // holds no point: can never be hit
+                    }
+                    Entry::Dyn(o.shape.as_ref(), b)
+                }
+            };
+            entries.push((e, i));
         }
-        Self {
-            objects,
-            bounded,
-            unbounded,
-        }
+        Self { objects, entries }
     }
 
     /// The objects.
@@ -105,27 +145,12 @@ impl<'a> SceneIntersector<'a> {
     pub fn closest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ObjectHit> {
         let br = BoundsRay::new(ray);
         let mut best: Option<ObjectHit> = None;
-        let mut t_best = t_max;
-        let consider = |i: usize, best: &mut Option<ObjectHit>, t_best: &mut f64| {
-            // allow an equal t through so that the lower index can win the tie
-            let limit = next_up(*t_best);
-            if let Some(h) = self.objects[i].shape.intersect(ray, t_min, limit) {
-                let better = match best {
-                    None => h.t < t_max,
-                    Some(b) => h.t < b.hit.t || (h.t == b.hit.t && i < b.object),
-                };
-                if better {
-                    *t_best = h.t;
-                    *best = Some(ObjectHit { object: i, hit: h });
-                }
-            }
-        };
-        for &i in &self.unbounded {
-            consider(i, &mut best, &mut t_best);
-        }
-        for (b, i) in &self.bounded {
-            if br.overlaps(b, t_min, t_best) {
-                consider(*i, &mut best, &mut t_best);
+        let mut limit = t_max;
+        for (e, i) in &self.entries {
+            if let Some(h) = e.intersect(ray, &br, t_min, limit) {
+                // entries are in index order, so an equal t never replaces a lower index
+                best = Some(ObjectHit { object: *i, hit: h });
+                limit = h.t;
             }
         }
         best
@@ -134,19 +159,9 @@ impl<'a> SceneIntersector<'a> {
     /// True when any object has a hit with `t_min < t < t_max`.
     #[inline]
     pub fn any_hit(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        for &i in &self.unbounded {
-            if self.objects[i].shape.hits_any(ray, t_min, t_max) {
-                return true;
-            }
-        }
         let br = BoundsRay::new(ray);
-        self.bounded.iter().any(|(b, i)| {
-            br.overlaps(b, t_min, t_max) && self.objects[*i].shape.hits_any(ray, t_min, t_max)
-        })
+        self.entries
+            .iter()
+            .any(|(e, _)| e.hits_any(ray, &br, t_min, t_max))
     }
-}
-
-#[inline]
-fn next_up(t: f64) -> f64 {
-    crate::robust::next_float_up(t)
 }

@@ -68,6 +68,8 @@ pub struct TravRay {
     pub idir: [f32; 3],
     /// Plane index of the near slab per axis (`axis` or `axis + 3`).
     pub near: [usize; 3],
+    /// Plane index of the far slab per axis.
+    pub far: [usize; 3],
 }
 
 impl TravRay {
@@ -97,6 +99,7 @@ impl TravRay {
             org: ray.origin,
             idir,
             near,
+            far: near.map(|p| (p + 3) % 6),
         })
     }
 }
@@ -109,7 +112,7 @@ impl Node4 {
             let o = L::splat(r.org[axis]);
             let id = L::splat(r.idir[axis]);
             let n = L::load(&self.b[r.near[axis]]).sub(o).mul(id);
-            let f = L::load(&self.b[(r.near[axis] + 3) % 6]).sub(o).mul(id);
+            let f = L::load(&self.b[r.far[axis]]).sub(o).mul(id);
             (n, f)
         };
         let (nx, fx) = slab(0);
@@ -210,6 +213,13 @@ impl Bvh4 {
     /// Closest hit, with the lane backend `L`.
     #[inline]
     pub fn intersect<L: Lanes>(&self, ray: &Ray32) -> Hit32 {
+        self.intersect_with::<L>(ray, &mut Vec::with_capacity(STACK))
+    }
+
+    /// Closest hit, reusing `stack` (cleared here) as the traversal stack.
+    #[inline]
+    pub fn intersect_with<L: Lanes>(&self, ray: &Ray32, stack: &mut Vec<(u32, f32)>) -> Hit32 {
+        stack.clear();
         let mut best = Hit32::MISS;
         let (Some(root), Some(tr)) = (self.root, TravRay::new(ray)) else {
             return best;
@@ -217,8 +227,6 @@ impl Bvh4 {
         let pre = RayPre::new(ray.origin, ray.dir);
         let t_min = ray.t_min;
         let mut t_max = ray.t_max;
-        let mut stack = [(0u32, 0f32); STACK];
-        let mut sp = 0usize;
         let mut cur = root;
         'traverse: loop {
             if cur & LEAF == 0 {
@@ -249,8 +257,7 @@ impl Bvh4 {
                         c[j] = x;
                     }
                     for &e in c[1..k].iter().rev() {
-                        stack[sp] = e;
-                        sp += 1;
+                        stack.push(e);
                     }
                     cur = c[0].0;
                     continue 'traverse;
@@ -275,29 +282,30 @@ impl Bvh4 {
                 }
             }
             // Pop the next subtree that may still hold a closer hit.
-            loop {
-                if sp == 0 {
-                    return best;
-                }
-                sp -= 1;
-                let (c, t) = stack[sp];
+            while let Some((c, t)) = stack.pop() {
                 if t <= t_max * SLAB_SCALE {
                     cur = c;
                     continue 'traverse;
                 }
             }
+            return best;
         }
     }
 
     /// Any hit in `(t_min, t_max)`: stops at the first triangle found.
     #[inline]
     pub fn occluded<L: Lanes>(&self, ray: &Ray32) -> bool {
+        self.occluded_with::<L>(ray, &mut Vec::with_capacity(STACK))
+    }
+
+    /// Any hit, reusing `stack` (cleared here).
+    #[inline]
+    pub fn occluded_with<L: Lanes>(&self, ray: &Ray32, stack: &mut Vec<u32>) -> bool {
+        stack.clear();
         let (Some(root), Some(tr)) = (self.root, TravRay::new(ray)) else {
             return false;
         };
         let pre = RayPre::new(ray.origin, ray.dir);
-        let mut stack = [0u32; STACK];
-        let mut sp = 0usize;
         let mut cur = root;
         loop {
             if cur & LEAF == 0 {
@@ -307,8 +315,7 @@ impl Bvh4 {
                 while m != 0 {
                     let i = m.trailing_zeros() as usize;
                     m &= m - 1;
-                    stack[sp] = n.child[i];
-                    sp += 1;
+                    stack.push(n.child[i]);
                 }
             } else {
                 for p in &self.tris[leaf_range(cur)] {
@@ -317,11 +324,10 @@ impl Bvh4 {
                     }
                 }
             }
-            if sp == 0 {
-                return false;
+            match stack.pop() {
+                Some(c) => cur = c,
+                None => return false,
             }
-            sp -= 1;
-            cur = stack[sp];
         }
     }
 }

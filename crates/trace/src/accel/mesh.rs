@@ -9,7 +9,7 @@
 
 use super::binary::BinaryBvh;
 use super::build::{build, tree_stats, Box3, BuildParams, PrimRef, TreeStats};
-use super::bvh4::{leaf_range, Bvh4, LEAF};
+use super::bvh4::{leaf_range, Bvh4, LEAF, STACK};
 use super::simd::Scalar4;
 use super::{Hit32, Ray32};
 use glam::{Vec3A, Vec4};
@@ -178,8 +178,12 @@ impl Accel {
                 packets: wide.tris.len(),
                 ..Default::default()
             };
-            let filled: u32 = wide.tris.iter().map(|p| p.valid.count_ones()).sum();
-            s.packet_fill = f64::from(filled) / s.packets.max(1) as f64;
+            let filled: usize = wide
+                .tris
+                .iter()
+                .map(|p| p.prim.iter().filter(|&&id| id != u32::MAX).count())
+                .sum();
+            s.packet_fill = filled as f64 / s.packets.max(1) as f64;
             let area = |min: [f32; 3], max: [f32; 3]| {
                 let d = [0, 1, 2].map(|a| f64::from(max[a] - min[a]).max(0.0));
                 d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
@@ -266,7 +270,10 @@ impl Accel {
     pub fn intersect(&self, rays: &[Ray32]) -> Vec<Hit32> {
         rays.par_iter()
             .with_min_len(512)
-            .map(|r| self.intersect1(r))
+            .map_init(
+                || Vec::with_capacity(STACK),
+                |st, r| self.wide.intersect_with::<Vec4>(r, st),
+            )
             .collect()
     }
 
@@ -274,18 +281,27 @@ impl Accel {
     pub fn occluded(&self, rays: &[Ray32]) -> Vec<bool> {
         rays.par_iter()
             .with_min_len(512)
-            .map(|r| self.occluded1(r))
+            .map_init(
+                || Vec::with_capacity(STACK),
+                |st, r| self.wide.occluded_with::<Vec4>(r, st),
+            )
             .collect()
     }
 
     /// Closest hits of a batch on the calling thread.
     pub fn intersect_serial(&self, rays: &[Ray32]) -> Vec<Hit32> {
-        rays.iter().map(|r| self.intersect1(r)).collect()
+        let mut st = Vec::with_capacity(STACK);
+        rays.iter()
+            .map(|r| self.wide.intersect_with::<Vec4>(r, &mut st))
+            .collect()
     }
 
     /// Occlusion of a batch on the calling thread.
     pub fn occluded_serial(&self, rays: &[Ray32]) -> Vec<bool> {
-        rays.iter().map(|r| self.occluded1(r)).collect()
+        let mut st = Vec::with_capacity(STACK);
+        rays.iter()
+            .map(|r| self.wide.occluded_with::<Vec4>(r, &mut st))
+            .collect()
     }
 
     /// Closest hits on a pool of `threads` threads (1 = the calling thread).

@@ -38,6 +38,17 @@ pub trait Lanes: Copy {
     fn le(self, o: Self) -> u32;
     /// Bit `i` set when lane `i` has `self == o`.
     fn eq(self, o: Self) -> u32;
+    /// Negates the lanes whose bit is set in `mask`.
+    fn mul_sign(self, mask: u32) -> Self {
+        let a = self.store();
+        let mut r = a;
+        for i in 0..4 {
+            if mask & (1 << i) != 0 {
+                r[i] = -a[i];
+            }
+        }
+        Self::load(&r)
+    }
 }
 
 impl Lanes for Vec4 {
@@ -88,6 +99,24 @@ impl Lanes for Vec4 {
     #[inline(always)]
     fn eq(self, o: Self) -> u32 {
         self.cmpeq(o).bitmask()
+    }
+    #[inline(always)]
+    fn mul_sign(self, mask: u32) -> Self {
+        const SIGNS: [Vec4; 16] = {
+            let mut t = [Vec4::ONE; 16];
+            let mut m = 0;
+            while m < 16 {
+                t[m] = Vec4::new(
+                    if m & 1 != 0 { -1.0 } else { 1.0 },
+                    if m & 2 != 0 { -1.0 } else { 1.0 },
+                    if m & 4 != 0 { -1.0 } else { 1.0 },
+                    if m & 8 != 0 { -1.0 } else { 1.0 },
+                );
+                m += 1;
+            }
+            t
+        };
+        self * SIGNS[(mask & 15) as usize]
     }
 }
 

@@ -121,7 +121,9 @@ pub fn intersect_triangle(
 }
 
 /// Four triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids.
-/// Unused lanes repeat lane 0 and carry `prim = u32::MAX`; `valid` masks them out.
+/// Unused lanes repeat lane 0 and carry `prim = u32::MAX`: they compute exactly lane 0's
+/// result, and lane 0 wins ties (lanes are scanned in order with a strict `<`), so they never
+/// change a result and need no mask (keeping a packet at 160 bytes, five 32-byte lines).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C, align(32))]
 pub struct Tri4 {
@@ -129,8 +131,6 @@ pub struct Tri4 {
     pub v: [[[f32; 4]; 3]; 3],
     /// Primitive ids (`u32::MAX` in unused lanes).
     pub prim: [u32; 4],
-    /// Bit `i` set when lane `i` holds a triangle.
-    pub valid: u32,
 }
 
 impl Tri4 {
@@ -140,7 +140,6 @@ impl Tri4 {
         let mut t = Tri4 {
             v: [[[0.0; 4]; 3]; 3],
             prim: [u32::MAX; 4],
-            valid: 0,
         };
         for lane in 0..4 {
             let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
@@ -149,10 +148,7 @@ impl Tri4 {
                     t.v[vi][axis][lane] = c;
                 }
             }
-            if lane < tris.len() {
-                t.prim[lane] = prim;
-                t.valid |= 1 << lane;
-            }
+            t.prim[lane] = prim;
         }
         t
     }
@@ -197,7 +193,7 @@ impl Tri4 {
         let v = ax.mul(cy).sub(ay.mul(cx));
         let w = bx.mul(ay).sub(by.mul(ax));
         let zero = L::splat(0.0);
-        let needs_f64 = (u.eq(zero) | v.eq(zero) | w.eq(zero)) & self.valid;
+        let needs_f64 = u.eq(zero) | v.eq(zero) | w.eq(zero);
         let neg = u.lt(zero) | v.lt(zero) | w.lt(zero);
         let pos = zero.lt(u) | zero.lt(v) | zero.lt(w);
         let det = u.add(v).add(w);
@@ -205,10 +201,31 @@ impl Tri4 {
             .mul(sz.mul(az))
             .add(v.mul(sz.mul(bz)))
             .add(w.mul(sz.mul(cz)));
-        let t = tt.div(det);
-        let in_range = L::splat(t_min).lt(t) & t.lt(L::splat(t_max));
-        let mut mask = self.valid & !(neg & pos) & !det.eq(zero) & in_range & !needs_f64;
-        let (mut ts, mut us, mut vs) = (t.store(), v.div(det).store(), w.div(det).store());
+        // A division-free prefilter for t = tt/det in (t_min, t_max) (Woop et al. 2013,
+        // listing 1: det's sign folded into tt), widened by 1e-6 relative so that it never
+        // rejects what the exact test below (the scalar kernel's) accepts.
+        let det_neg = det.lt(zero);
+        let (tt_s, det_s) = (tt.mul_sign(det_neg), det.mul_sign(det_neg));
+        let t_lo = L::splat(t_min - t_min.abs() * 1e-6);
+        let t_hi = L::splat(t_max + t_max.abs() * 1e-6);
+        let in_range = det_s.mul(t_lo).le(tt_s) & tt_s.le(det_s.mul(t_hi));
+        let mut mask = !(neg & pos) & !det.eq(zero) & in_range & !needs_f64 & 15;
+        let (mut ts, mut us, mut vs) = ([0f32; 4], [0f32; 4], [0f32; 4]);
+        if mask != 0 {
+            let (tt, det, v, w) = (tt.store(), det.store(), v.store(), w.store());
+            let mut m = mask;
+            while m != 0 {
+                let i = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let t = tt[i] / det[i];
+                // Division may round onto the bounds; keep the open interval exact.
+                if t > t_min && t < t_max {
+                    (ts[i], us[i], vs[i]) = (t, v[i] / det[i], w[i] / det[i]);
+                } else {
+                    mask &= !(1 << i);
+                }
+            }
+        }
         if needs_f64 != 0 {
             for lane in 0..4 {
                 if needs_f64 & (1 << lane) != 0 {

@@ -83,6 +83,10 @@ impl AxisBox {
 }
 
 impl Shape for AxisBox {
+    fn as_primitive(&self) -> Option<super::Primitive> {
+        Some(super::Primitive::AxisBox(*self))
+    }
+
     fn bounds(&self) -> Aabb {
         Aabb {
             min: self.min,

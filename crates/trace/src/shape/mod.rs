@@ -53,6 +53,25 @@ pub trait Shape: Send + Sync + std::fmt::Debug {
     fn material(&self, _hit: &Hit) -> Option<usize> {
         None
     }
+
+    /// This shape as one of the small analytic primitives, if it is one, so that the scene
+    /// intersector can test it without dynamic dispatch. `None` by default.
+    fn as_primitive(&self) -> Option<Primitive> {
+        None
+    }
+}
+
+/// A copy of a small analytic primitive, for statically dispatched intersection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Primitive {
+    /// A sphere.
+    Sphere(Sphere),
+    /// A plane.
+    Plane(Plane),
+    /// A triangle.
+    Triangle(Triangle),
+    /// An axis-aligned box.
+    AxisBox(AxisBox),
 }
 
 /// Why a shape could not be built.

@@ -135,6 +135,10 @@ pub(crate) fn plane_point(
 }
 
 impl Shape for Plane {
+    fn as_primitive(&self) -> Option<super::Primitive> {
+        Some(super::Primitive::Plane(*self))
+    }
+
     fn bounds(&self) -> Aabb {
         Aabb {
             min: DVec3::splat(f64::NEG_INFINITY),

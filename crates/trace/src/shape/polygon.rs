@@ -71,10 +71,10 @@ impl Polygon {
             return Err(ShapeError::NonFinite);
         }
         let tol = PLANARITY_TOLERANCE * diameter;
-        if vertices
-            .iter()
-            .any(|v| !((normal.dot(*v) - d).abs() <= tol))
-        {
+        if vertices.iter().any(|v| {
+            let e = (normal.dot(*v) - d).abs();
+            e > tol || e.is_nan()
+        }) {
             return Err(ShapeError::NonPlanarPolygon);
         }
         let drop = max_dim(normal);

@@ -70,7 +70,7 @@ impl Sphere {
         let a = d.dot(d);
         let l = f - d * (bp / a);
         let disc = self.radius2 - l.dot(l);
-        if !(disc >= 0.0) {
+        if disc < 0.0 || disc.is_nan() {
             return None;
         }
         let sq = (a * disc).sqrt();
@@ -93,6 +93,10 @@ impl Sphere {
 }
 
 impl Shape for Sphere {
+    fn as_primitive(&self) -> Option<super::Primitive> {
+        Some(super::Primitive::Sphere(*self))
+    }
+
     fn bounds(&self) -> Aabb {
         let r = DVec3::splat(self.radius);
         Aabb {

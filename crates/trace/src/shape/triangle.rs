@@ -180,6 +180,11 @@ pub struct Triangle {
     b: DVec3,
     c: DVec3,
     normal: DVec3,
+    /// Centre and squared radius (slightly enlarged) of a bounding sphere, for a
+    /// conservative early reject that leaves every ray it does not reject to the exact test.
+    center: DVec3,
+    radius: f64,
+    center_max: f64,
 }
 
 impl Triangle {
@@ -197,7 +202,41 @@ impl Triangle {
         let normal = (n / s)
             .try_normalize()
             .ok_or(ShapeError::DegenerateTriangle)?;
-        Ok(Self { a, b, c, normal })
+        let center = (a + b + c) / 3.0;
+        let r2 = center
+            .distance_squared(a)
+            .max(center.distance_squared(b))
+            .max(center.distance_squared(c));
+        if !r2.is_finite() {
+            return Err(ShapeError::NonFinite);
+        }
+        Ok(Self {
+            a,
+            b,
+            c,
+            normal,
+            center,
+            radius: r2.sqrt() * (1.0 + 1e-6),
+            center_max: center.abs().max_element(),
+        })
+    }
+
+    /// True when the ray certainly misses the bounding sphere ahead of `t_min >= 0`: the line
+    /// passes farther than the radius from the centre, or the origin is outside and moving
+    /// away. Margins: the rounding of f = o − centre (γ2 of the coordinates' magnitude, added
+    /// to the radius) and of the test itself (γ16·|f|²|d|²).
+    #[inline]
+    fn surely_misses(&self, ray: &Ray, t_min: f64) -> bool {
+        let f = ray.origin - self.center;
+        let d = ray.dir;
+        let dd = d.dot(d);
+        let ff = f.dot(f);
+        let cr = f.cross(d);
+        let r = self.radius + gamma(4) * (ray.origin.abs().max_element() + self.center_max);
+        if cr.dot(cr) > r * r * dd + gamma(16) * ff * dd {
+            return true;
+        }
+        t_min >= 0.0 && ff > r * r * (1.0 + gamma(8)) && f.dot(d) > 0.0
     }
 
     /// The vertices in order.
@@ -212,12 +251,19 @@ impl Triangle {
 }
 
 impl Shape for Triangle {
+    fn as_primitive(&self) -> Option<super::Primitive> {
+        Some(super::Primitive::Triangle(*self))
+    }
+
     fn bounds(&self) -> Aabb {
         Aabb::from_points(self.a, self.b).grow(self.c)
     }
 
     #[inline]
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
+        if self.surely_misses(ray, t_min) {
+            return None;
+        }
         let r = ShearedRay::new(ray);
         intersect_triangle(&r, self.a, self.b, self.c, t_min, t_max).map(|h| Hit {
             t: h.t,

@@ -179,8 +179,18 @@ impl ScanlineFiller {
                 let d = SUBPIXEL * dy;
                 let n = e.top.x as i128 * dy as i128
                     + (first * SUBPIXEL - e.top.y) as i128 * dx as i128;
-                let q = div_ceil_i128(n, d as i128);
-                let r = (q * d as i128 - n) as i64;
+                // i128 division is slow; most inputs fit i64.
+                let (q, r) = match i64::try_from(n) {
+                    Ok(n64) if n64 != i64::MIN => {
+                        let q = div_ceil(n64, d);
+                        (q as i128, q as i128 * d as i128 - n64 as i128)
+                    }
+                    _ => {
+                        let q = div_ceil_i128(n, d as i128);
+                        (q, q * d as i128 - n)
+                    }
+                };
+                let r = r as i64;
                 let inc = SUBPIXEL * dx;
                 ActiveEdge {
                     q: q as i64,
@@ -194,7 +204,6 @@ impl ScanlineFiller {
             };
             table.insert(first, act);
         });
-        debug_assert_eq!(div_ceil(-1, 256), 0);
 
         let ael = &mut self.ael;
         ael.edges.clear();

@@ -56,16 +56,19 @@ pub fn snap_contours(
     contours: &[Vec<[f64; 2]>],
     out: &mut Vec<Vec<SnappedPoint>>,
 ) -> Result<(), RasterError> {
-    out.clear();
-    for c in contours {
-        let mut v = Vec::with_capacity(c.len());
+    // Reuse the inner vectors of earlier calls.
+    out.truncate(contours.len());
+    while out.len() < contours.len() {
+        out.push(Vec::new());
+    }
+    for (c, v) in contours.iter().zip(out.iter_mut()) {
+        v.clear();
         for p in c {
             v.push(SnappedPoint {
                 x: snap(p[0])?,
                 y: snap(p[1])?,
             });
         }
-        out.push(v);
     }
     Ok(())
 }

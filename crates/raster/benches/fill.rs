@@ -1,0 +1,178 @@
+//! Polygon fill: scanray against tiny-skia 0.11, peers in the same criterion group, on the
+//! shapes of Blend2D's bl_bench (FillRectU/A, FillPolyNZi10, FillPolyEOi40, StrokePoly).
+//!
+//! Both contenders fill an opaque colour into a real 512×512 RGBA8 buffer; geometry is
+//! identical (tiny-skia's pixel (0,0) covers [0,1]², ours is centred on (0,0), so tiny-skia
+//! gets every coordinate plus ½). Run:
+//! `cargo bench -p scanray-raster --bench fill -- --warm-up-time 1 --measurement-time 3`
+
+#![allow(missing_docs)] // criterion_group! generates undocumented items.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use scanray_raster::path::Path;
+use scanray_raster::{Antialias, BlendSpace, Canvas, FillRule, PolygonPainter, Rgba8, Stroke};
+use std::hint::black_box;
+
+const W: u32 = 512;
+const COLOR: Rgba8 = Rgba8::rgb(30, 120, 220);
+
+fn random_poly(rng: &mut Pcg64, n: usize, size: f64) -> Vec<[f64; 2]> {
+    let o = (W as f64 - size) / 2.0;
+    (0..n)
+        .map(|_| [o + rng.gen_range(0.0..size), o + rng.gen_range(0.0..size)])
+        .collect()
+}
+
+fn rect(size: f64) -> Vec<[f64; 2]> {
+    let (x, y) = (100.25, 80.5);
+    vec![[x, y], [x + size, y], [x + size, y + size], [x, y + size]]
+}
+
+fn skia_path(c: &[[f64; 2]]) -> tiny_skia::Path {
+    let mut pb = tiny_skia::PathBuilder::new();
+    pb.move_to(c[0][0] as f32 + 0.5, c[0][1] as f32 + 0.5);
+    for p in &c[1..] {
+        pb.line_to(p[0] as f32 + 0.5, p[1] as f32 + 0.5);
+    }
+    pb.close();
+    pb.finish().unwrap()
+}
+
+fn skia_polyline(c: &[[f64; 2]]) -> tiny_skia::Path {
+    let mut pb = tiny_skia::PathBuilder::new();
+    pb.move_to(c[0][0] as f32 + 0.5, c[0][1] as f32 + 0.5);
+    for p in &c[1..] {
+        pb.line_to(p[0] as f32 + 0.5, p[1] as f32 + 0.5);
+    }
+    pb.finish().unwrap()
+}
+
+fn paint(aa: bool) -> tiny_skia::Paint<'static> {
+    let mut p = tiny_skia::Paint::default();
+    p.set_color_rgba8(COLOR.r, COLOR.g, COLOR.b, COLOR.a);
+    p.anti_alias = aa;
+    p
+}
+
+fn fills(c: &mut Criterion) {
+    let mut rng = Pcg64::seed_from_u64(7);
+    let cases: Vec<(&str, Vec<[f64; 2]>, FillRule)> = vec![
+        ("rect256", rect(256.0), FillRule::NonZero),
+        (
+            "poly10_nz_256",
+            random_poly(&mut rng, 10, 256.0),
+            FillRule::NonZero,
+        ),
+        (
+            "poly10_nz_8",
+            random_poly(&mut rng, 10, 8.0),
+            FillRule::NonZero,
+        ),
+        (
+            "poly40_eo_256",
+            random_poly(&mut rng, 40, 256.0),
+            FillRule::EvenOdd,
+        ),
+    ];
+    for aa in [false, true] {
+        let mut g = c.benchmark_group(if aa { "fill_aa" } else { "fill_aliased" });
+        g.sample_size(20);
+        for (name, poly, rule) in &cases {
+            let contours = vec![poly.clone()];
+            let mut canvas = Canvas::new(W, W).unwrap();
+            let mut painter = PolygonPainter::new();
+            let mode = if aa {
+                Antialias::Exact
+            } else {
+                Antialias::None
+            };
+            g.bench_function(BenchmarkId::new("scanray", name), |b| {
+                b.iter(|| {
+                    painter
+                        .fill(
+                            &mut canvas,
+                            black_box(&contours),
+                            *rule,
+                            COLOR,
+                            mode,
+                            BlendSpace::Srgb,
+                        )
+                        .unwrap()
+                })
+            });
+            let mut pixmap = tiny_skia::Pixmap::new(W, W).unwrap();
+            let path = skia_path(poly);
+            let p = paint(aa);
+            let sr = match rule {
+                FillRule::NonZero => tiny_skia::FillRule::Winding,
+                FillRule::EvenOdd => tiny_skia::FillRule::EvenOdd,
+            };
+            g.bench_function(BenchmarkId::new("tiny-skia", name), |b| {
+                b.iter(|| {
+                    pixmap.fill_path(
+                        black_box(&path),
+                        &p,
+                        sr,
+                        tiny_skia::Transform::identity(),
+                        None,
+                    )
+                })
+            });
+        }
+        // A stroked 10-vertex polyline, width 5, miter joins, butt caps (both sides).
+        let line = random_poly(&mut rng, 10, 256.0);
+        let mut path = Path::default();
+        path.move_to(line[0][0], line[0][1]);
+        for p in &line[1..] {
+            path.line_to(p[0], p[1]);
+        }
+        let stroke = Stroke::new(5.0);
+        let mut canvas = Canvas::new(W, W).unwrap();
+        let mut painter = PolygonPainter::new();
+        let mode = if aa {
+            Antialias::Exact
+        } else {
+            Antialias::None
+        };
+        g.bench_function(BenchmarkId::new("scanray", "stroke10_w5"), |b| {
+            b.iter(|| {
+                let outline = stroke.outline(black_box(&path), 0.1).unwrap();
+                painter
+                    .fill(
+                        &mut canvas,
+                        &outline,
+                        FillRule::NonZero,
+                        COLOR,
+                        mode,
+                        BlendSpace::Srgb,
+                    )
+                    .unwrap()
+            })
+        });
+        let mut pixmap = tiny_skia::Pixmap::new(W, W).unwrap();
+        let sp = skia_polyline(&line);
+        let p = paint(aa);
+        let st = tiny_skia::Stroke {
+            width: 5.0,
+            miter_limit: 4.0,
+            ..Default::default()
+        };
+        g.bench_function(BenchmarkId::new("tiny-skia", "stroke10_w5"), |b| {
+            b.iter(|| {
+                pixmap.stroke_path(
+                    black_box(&sp),
+                    &p,
+                    &st,
+                    tiny_skia::Transform::identity(),
+                    None,
+                )
+            })
+        });
+        g.finish();
+    }
+}
+
+criterion_group!(benches, fills);
+criterion_main!(benches);

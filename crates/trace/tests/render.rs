@@ -36,34 +36,24 @@ fn same_image_for_1_2_and_4_threads() {
 
 #[test]
 fn scale_invariance_at_1e_minus_3_and_1e3() {
-    let base = render(&demo_scene(80, 60, 1, 1.0), &RenderOptions::default()).unwrap();
-    // the scene must exercise the mirror, glass and shadows: not a flat image
-    assert!(base.stats.rays > 2 * 80 * 60, "{}", base.stats.rays);
-    for s in [1e-3, 1e3] {
-        let img = render(&demo_scene(80, 60, 1, s), &RenderOptions::default()).unwrap();
-        let mut differ8 = 0;
-        let mut worst = 0.0f32;
-        for (a, b) in base.pixels.iter().zip(&img.pixels) {
-            for k in 0..3 {
-                worst = worst.max((a[k] - b[k]).abs());
-                if srgb8(a[k]) != srgb8(b[k]) {
-                    differ8 += 1;
+    for (w, h, samples) in [(96, 72, 1), (48, 36, 4)] {
+        let base = render(&demo_scene(w, h, samples, 1.0), &RenderOptions::default()).unwrap();
+        // the scene must exercise the mirror, glass and shadows: not a flat image
+        assert!(base.stats.rays > 2 * (w * h * samples) as u64, "{}", base.stats.rays);
+        for s in [1e-3, 1e3] {
+            let img = render(&demo_scene(w, h, samples, s), &RenderOptions::default()).unwrap();
+            // 1e-3 and 1e3 are not powers of two, so the rounding differs; the offsets scale
+            // with the scene, so the linear images agree to f32 rounding and the 8-bit
+            // images are identical
+            let mut worst = 0.0f32;
+            for (a, b) in base.pixels.iter().zip(&img.pixels) {
+                for k in 0..3 {
+                    worst = worst.max((a[k] - b[k]).abs());
+                    assert_eq!(srgb8(a[k]), srgb8(b[k]), "scale {s}: 8-bit values differ");
                 }
             }
+            assert!(worst <= 1e-5, "scale {s}: linear difference {worst}");
         }
-        // Rounding differs between scales (1e-3 is not a power of two), so a ray that grazes
-        // a silhouette may go either way; everything else must agree closely.
-        let big: usize = base
-            .pixels
-            .iter()
-            .zip(&img.pixels)
-            .filter(|(a, b)| (0..3).any(|k| (a[k] - b[k]).abs() > 1e-4))
-            .count();
-        assert!(big <= 2, "scale {s}: {big} pixels differ by more than 1e-4");
-        assert!(
-            differ8 <= 6,
-            "scale {s}: {differ8} 8-bit channel values differ (worst {worst})"
-        );
     }
 }
 

@@ -6,7 +6,10 @@
 //! a linear loop in object order: the small analytic primitives (sphere, plane, triangle,
 //! box; see [`Shape::as_primitive`]) are stored by value and tested with static dispatch,
 //! and other shapes (polygons, meshes) get a slab pre-test against their [`Aabb`] before
-//! their dynamic call. A BVH can replace the inside without changing this interface.
+//! their dynamic call. Scenes with at least [`BVH_MIN_OBJECTS`] bounded objects put those in
+//! a BVH ([`ShapeBvh`], binned SAH over the shapes' bounds); unbounded ones (planes) stay in
+//! a linear list. Mesh instances ([`crate::shape::MeshShape`]) make this the top level of a
+//! two-level BVH.
 //!
 //! Invariant: the closest hit is the one with the least `t`, and for equal `t` the object
 //! with the lower index wins (the loop shrinks `t_max` to each hit's `t` and the test is
@@ -14,7 +17,12 @@
 
 use crate::scene::Object;
 use crate::shape::Primitive;
+use crate::accel::ShapeBvh;
+use crate::robust::next_float_up;
 use crate::{Aabb, Hit, Ray, Shape};
+
+/// Bounded objects needed before the intersector builds a BVH (below, a linear loop is as fast).
+pub const BVH_MIN_OBJECTS: usize = 8;
 
 /// The closest hit of a ray: which object, and the shape's hit record.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,28 +119,45 @@ impl Entry<'_> {
 #[derive(Debug, Clone)]
 pub struct SceneIntersector<'a> {
     objects: &'a [Object],
-    /// Every object with an empty-bounds object left out, in index order.
+    /// Objects tested linearly, in index order: all of them in small scenes, else the
+    /// unbounded ones. Empty-bounds objects are left out.
     entries: Vec<(Entry<'a>, usize)>,
+    /// Bounded objects, indexed by `bvh` items (in index order).
+    bounded: Vec<(Entry<'a>, usize)>,
+    bvh: ShapeBvh,
 }
 
 impl<'a> SceneIntersector<'a> {
     /// Builds the intersector (computes every object's bounds once).
     pub fn new(objects: &'a [Object]) -> Self {
         let mut entries = Vec::with_capacity(objects.len());
+        let mut bounded = Vec::new();
+        let mut boxes = Vec::new();
         for (i, o) in objects.iter().enumerate() {
+            let b = o.shape.bounds();
             let e = match o.shape.as_primitive() {
                 Some(p) => Entry::Prim(p),
                 None => {
-                    let b = o.shape.bounds();
                     if b.is_finite() && b.is_empty() {
                         continue; // holds no point: can never be hit
                     }
                     Entry::Dyn(o.shape.as_ref(), b)
                 }
             };
-            entries.push((e, i));
+            if b.is_finite() && !b.is_empty() {
+                bounded.push((e, i));
+                boxes.push(b);
+            } else {
+                entries.push((e, i));
+            }
         }
-        Self { objects, entries }
+        if bounded.len() < BVH_MIN_OBJECTS {
+            entries.append(&mut bounded);
+            entries.sort_by_key(|(_, i)| *i);
+            boxes.clear();
+        }
+        let bvh = ShapeBvh::build(&boxes);
+        Self { objects, entries, bounded, bvh }
     }
 
     /// The objects.
@@ -153,6 +178,22 @@ impl<'a> SceneIntersector<'a> {
                 limit = h.t;
             }
         }
+        if !self.bvh.is_empty() {
+            self.bvh.closest(ray, t_min, limit, |item| {
+                let (e, i) = &self.bounded[item as usize];
+                // BVH order is not index order: look for a hit at exactly `limit` too when
+                // this object's index is lower than the current winner's.
+                let lower = best.is_some_and(|b| *i < b.object);
+                let hi = if lower { next_float_up(limit) } else { limit };
+                if let Some(h) = e.intersect(ray, &br, t_min, hi) {
+                    if h.t < limit || (h.t == limit && lower) {
+                        best = Some(ObjectHit { object: *i, hit: h });
+                        limit = h.t;
+                    }
+                }
+                limit
+            });
+        }
         best
     }
 
@@ -163,5 +204,8 @@ impl<'a> SceneIntersector<'a> {
         self.entries
             .iter()
             .any(|(e, _)| e.hits_any(ray, &br, t_min, t_max))
+            || self.bvh.any(ray, t_min, t_max, |item| {
+                self.bounded[item as usize].0.hits_any(ray, &br, t_min, t_max)
+            })
     }
 }

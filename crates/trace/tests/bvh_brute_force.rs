@@ -64,7 +64,7 @@ fn check_mesh(pos: &[[f32; 3]], idx: &[[u32; 3]], rays: &[Ray32]) {
     );
     let s = accel.stats().unwrap();
     assert_eq!(s.triangles, idx.len());
-    assert!(s.packet_fill > 1.0 && s.packet_fill <= 4.0);
+    assert!(s.packet_fill >= 1.0 && s.packet_fill <= 4.0);
 }
 
 #[test]

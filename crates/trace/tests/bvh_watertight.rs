@@ -56,14 +56,13 @@ fn icosphere_has_no_leaks() {
     let (n, l) = leaks(&accel, &origins, &t);
     assert!(n >= 100_000, "{n}");
     assert_eq!(l, 0, "{l} of {n} rays leaked");
-    // From outside, aimed at vertices: each hits at or before the vertex (t <= 1).
-    for k in 0..2000 {
-        let o = {
-            let d = point(&mut r, -1.0, 1.0);
-            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt().max(1e-3);
-            [3.0 * d[0] / n, 3.0 * d[1] / n, 3.0 * d[2] / n]
-        };
+    // From outside, aimed at vertices within 30° of the vertex normal (so the ray truly
+    // enters the convex polyhedron there, rather than grazing it): each hits at or before
+    // the vertex (t <= 1).
+    for k in 0..20_000 {
         let p = pos[r.gen_range(0..pos.len())];
+        let j = point(&mut r, -0.25, 0.25);
+        let o = [3.0 * p[0] + j[0], 3.0 * p[1] + j[1], 3.0 * p[2] + j[2]];
         let h = accel.intersect1(&Ray32::new(o, [p[0] - o[0], p[1] - o[1], p[2] - o[2]]));
         assert!(h.is_hit() && h.t <= 1.0 + 1e-5, "ray {k}: {h:?}");
     }

@@ -6,7 +6,8 @@
 //! - [`triangle`]: watertight ray/triangle intersection (Woop, Benthin, Wald 2013).
 //! - [`mesh`]: [`Accel`], the triangle-mesh query engine with the batch API.
 //! - [`shapes`]: a BVH over analytic [`crate::Shape`]s (planes kept aside), for scenes.
-//! - [`instance`]: two-level BVH of transformed mesh instances sharing one [`Accel`].
+//! - two-level instancing: [`crate::shape::MeshShape`] instances share one [`Accel`] and sit in
+//!   the scene-level [`ShapeBvh`].
 //!
 //! Meshes use f32 like Embree; every f32 step is either exact (box min/max) or covered by
 //! a stated rounding bound, so traversal never misses a triangle the ray truly hits.
@@ -14,16 +15,14 @@
 pub mod binary;
 pub mod build;
 pub mod bvh4;
-pub mod instance;
 pub mod mesh;
 pub mod shapes;
 pub mod simd;
 pub mod triangle;
 
 pub use build::{BuildParams, TreeStats};
-// instance
 pub use mesh::{Accel, AccelError, AccelStats, BuildOptions};
-// shapes
+pub use shapes::ShapeBvh;
 
 /// A single-precision ray `origin + t·dir` with `t_min < t < t_max`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,1 +1,243 @@
-//! placeholder
+//! A BVH over analytic shapes, by their [`Shape::bounds`](crate::Shape::bounds).
+//!
+//! Built with the same binned SAH builder as meshes (one primitive per leaf block, leaves
+//! of up to 4), over f32 boxes rounded *outward* from the f64 bounds (so each f32 box
+//! contains its f64 box). Traversal is the flattened binary tree, nearer child first by the
+//! ray direction's sign on the split axis; the slab test runs in f64 with the exit widened
+//! by `1 + 2·γ(3)` (Ize 2013), so it never culls a box the ray enters. Unbounded shapes
+//! (planes) cannot be in a BVH: callers keep them in a separate list.
+//!
+//! The visitor decides hits and returns the current search limit, so the caller can keep
+//! its own tie rule (the scene intersector: least `t`, then lowest object index).
+
+use super::build::{build, Box3, BuildNode, BuildParams, PrimRef};
+use crate::{Aabb, Ray};
+use glam::Vec3A;
+
+const LEAF_FLAG: u32 = 1 << 31;
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    min: [f32; 3],
+    max: [f32; 3],
+    /// Inner: right child. Leaf: first item.
+    offset: u32,
+    /// Inner: axis. Leaf: LEAF_FLAG | count.
+    meta: u32,
+}
+
+/// The BVH over bounded shapes; items are indices into the slice of bounds it was built on.
+#[derive(Debug, Clone, Default)]
+pub struct ShapeBvh {
+    nodes: Vec<Node>,
+    items: Vec<u32>,
+}
+
+/// `x` rounded down to an f32 that is `<= x`.
+fn down(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) > x {
+        next_f32(f, false)
+    } else {
+        f
+    }
+}
+
+/// `x` rounded up to an f32 that is `>= x`.
+fn up(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) < x {
+        next_f32(f, true)
+    } else {
+        f
+    }
+}
+
+fn next_f32(f: f32, upward: bool) -> f32 {
+    if !f.is_finite() {
+        return f;
+    }
+    if f == 0.0 {
+        return if upward {
+            f32::from_bits(1)
+        } else {
+            -f32::from_bits(1)
+        };
+    }
+    let b = f.to_bits();
+    let grow = (f > 0.0) == upward;
+    f32::from_bits(if grow { b + 1 } else { b - 1 })
+}
+
+/// γ(3) for f64 (pbrt-v4), rounded up.
+const GAMMA3_F64: f64 = 3.0 * (f64::EPSILON * 0.5) / (1.0 - 3.0 * (f64::EPSILON * 0.5)) * 1.0001;
+
+impl ShapeBvh {
+    /// Builds over `bounds`; boxes that are empty or not finite are left out (the caller
+    /// handles those shapes separately).
+    pub fn build(bounds: &[Aabb]) -> Self {
+        let prims: Vec<PrimRef> = bounds
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.is_finite() && !b.is_empty())
+            .map(|(i, b)| PrimRef {
+                bounds: Box3 {
+                    min: Vec3A::new(down(b.min.x), down(b.min.y), down(b.min.z)),
+                    max: Vec3A::new(up(b.max.x), up(b.max.y), up(b.max.z)),
+                },
+                index: i as u32,
+            })
+            .collect();
+        let params = BuildParams {
+            max_leaf: 4,
+            block: 1,
+            traversal_cost: 1.0,
+        };
+        let tree = build(prims, params);
+        let mut bvh = ShapeBvh {
+            nodes: Vec::new(),
+            items: tree.order.clone(),
+        };
+        if let Some(root) = &tree.root {
+            bvh.flatten(root);
+        }
+        bvh
+    }
+
+    /// Number of items in the tree.
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    /// True when the tree holds nothing.
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    fn flatten(&mut self, node: &BuildNode) -> usize {
+        let b = node.bounds();
+        let idx = self.nodes.len();
+        self.nodes.push(Node {
+            min: b.min.to_array(),
+            max: b.max.to_array(),
+            offset: 0,
+            meta: 0,
+        });
+        match node {
+            BuildNode::Leaf { start, count, .. } => {
+                self.nodes[idx].offset = *start;
+                self.nodes[idx].meta = LEAF_FLAG | *count;
+            }
+            BuildNode::Inner { axis, children, .. } => {
+                self.flatten(&children[0]);
+                let right = self.flatten(&children[1]);
+                self.nodes[idx].offset = right as u32;
+                self.nodes[idx].meta = u32::from(*axis);
+            }
+        }
+        idx
+    }
+
+    /// Entry distance of the ray into node `n` within `[t_min, t_max]`, or `None`.
+    #[inline]
+    fn slab(n: &Node, o: [f64; 3], inv: [f64; 3], t_min: f64, t_max: f64) -> Option<f64> {
+        let (mut lo, mut hi) = (t_min, t_max);
+        for k in 0..3 {
+            let t0 = (f64::from(n.min[k]) - o[k]) * inv[k];
+            let t1 = (f64::from(n.max[k]) - o[k]) * inv[k];
+            let (near, far) = if t0 <= t1 {
+                (t0, t1)
+            } else if t1 < t0 {
+                (t1, t0)
+            } else {
+                continue; // 0·∞: origin on the slab plane, parallel ray: no constraint
+            };
+            lo = lo.max(near);
+            hi = hi.min(far * (1.0 + 2.0 * GAMMA3_F64));
+        }
+        (lo <= hi).then_some(lo)
+    }
+
+    /// Visits candidate items nearest-subtree first. `visit(item)` tests the item and
+    /// returns the current limit on `t` (subtrees entered beyond it are skipped).
+    pub fn closest(&self, ray: &Ray, t_min: f64, t_max: f64, mut visit: impl FnMut(u32) -> f64) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let o = ray.origin.to_array();
+        let d = ray.dir.to_array();
+        let inv = d.map(|x| 1.0 / x);
+        let mut limit = t_max;
+        let mut stack: Vec<usize> = Vec::with_capacity(64);
+        let mut cur = 0usize;
+        loop {
+            let n = &self.nodes[cur];
+            if Self::slab(n, o, inv, t_min, limit).is_some() {
+                if n.meta & LEAF_FLAG != 0 {
+                    let s = n.offset as usize;
+                    for &item in &self.items[s..s + (n.meta & !LEAF_FLAG) as usize] {
+                        limit = visit(item);
+                    }
+                } else {
+                    let axis = n.meta as usize;
+                    let (first, second) = if d[axis] >= 0.0 {
+                        (cur + 1, n.offset as usize)
+                    } else {
+                        (n.offset as usize, cur + 1)
+                    };
+                    stack.push(second);
+                    cur = first;
+                    continue;
+                }
+            }
+            match stack.pop() {
+                Some(c) => cur = c,
+                None => return,
+            }
+        }
+    }
+
+    /// True when `test(item)` holds for some item whose box the ray enters in `[t_min, t_max]`.
+    pub fn any(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        mut test: impl FnMut(u32) -> bool,
+    ) -> bool {
+        let mut found = false;
+        self.closest(ray, t_min, t_max, |item| {
+            if !found && test(item) {
+                found = true;
+            }
+            if found {
+                f64::NEG_INFINITY
+            } else {
+                t_max
+            }
+        });
+        found
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outward_rounding_contains_the_f64_value() {
+        for x in [
+            0.1,
+            -0.1,
+            1e-40,
+            -1e-40,
+            0.0,
+            3.0,
+            1e30,
+            -7.3e-5,
+            f64::from(f32::MAX),
+        ] {
+            assert!(f64::from(down(x)) <= x && f64::from(up(x)) >= x, "{x}");
+        }
+    }
+}

@@ -21,12 +21,14 @@ use crate::{Aabb, Hit, Ray, Surface};
 use std::fmt;
 
 mod boxes;
+mod mesh;
 mod plane;
 mod polygon;
 mod sphere;
 mod triangle;
 
 pub use boxes::AxisBox;
+pub use mesh::{MeshData, MeshShape, MeshTransform, TransformError};
 pub use plane::Plane;
 pub use polygon::Polygon;
 pub use sphere::Sphere;

@@ -64,8 +64,21 @@ impl Default for SvgOptions {
 /// Something in the SVG that was not rendered.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Warning {
-    /// What was skipped, and where (element id when it has one).
+    /// What was skipped (naming the element id when it has one).
     pub message: String,
+    /// The 1-based (line, column) in the input, when known.
+    pub position: Option<(u32, u32)>,
+}
+
+impl Warning {
+    /// The one-line message with a file name in front: `file:line:column: what` (or
+    /// `file: what` without a position).
+    pub fn with_file(&self, file: &str) -> String {
+        match self.position {
+            Some((l, c)) => format!("{file}:{l}:{c}: {}", self.message),
+            None => format!("{file}: {}", self.message),
+        }
+    }
 }
 
 impl fmt::Display for Warning {
@@ -175,7 +188,8 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
         .map(|n| {
             let (line, column) = text_position(text, n.range().start);
             Warning {
-                message: format!("{line}:{column}: <text> is not rendered (no text support)"),
+                message: "<text> is not rendered (no text support)".into(),
+                position: Some((line, column)),
             }
         })
         .collect();
@@ -202,8 +216,8 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
 ///
 /// ```
 /// use scanray_svg::{render_svg, SvgOptions};
-/// let svg = br#"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="2">
-///                 <rect x="0" y="0" width="2" height="2" fill="#ff0000"/></svg>"#;
+/// let svg = br##"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="2">
+///                 <rect x="0" y="0" width="2" height="2" fill="#ff0000"/></svg>"##;
 /// let (canvas, warnings) = render_svg(svg, &SvgOptions::default()).unwrap();
 /// assert!(warnings.is_empty());
 /// assert_eq!(canvas.pixel((1, 1).into()).unwrap().r, 255);

@@ -24,7 +24,10 @@ impl Ctx<'_> {
     fn warn(&mut self, message: String) {
         // Keep the list bounded on hostile input.
         if self.warnings.len() < 1000 {
-            self.warnings.push(Warning { message });
+            self.warnings.push(Warning {
+                message,
+                position: None,
+            });
         }
     }
 }

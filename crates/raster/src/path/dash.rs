@@ -203,7 +203,7 @@ mod tests {
                 closed,
             };
             let dashes = Dash::new(array.clone(), offset)
-                .apply(&[pl.clone()])
+                .apply(std::slice::from_ref(&pl))
                 .unwrap();
             let got: f64 = dashes.iter().map(length).sum();
             let mut pattern = array.clone();
@@ -227,24 +227,30 @@ mod tests {
             points: vec![[0.0, 0.0], [100.0, 0.0]],
             closed: false,
         };
-        let d = Dash::new(vec![7.0, 3.0], 0.0).apply(&[pl.clone()]).unwrap();
+        let d = Dash::new(vec![7.0, 3.0], 0.0)
+            .apply(std::slice::from_ref(&pl))
+            .unwrap();
         assert_eq!(d.len(), 10);
         assert_eq!(d[1].points, vec![[10.0, 0.0], [17.0, 0.0]]);
         // An odd pattern repeats: [5] = [5, 5].
-        let d = Dash::new(vec![5.0], 2.0).apply(&[pl.clone()]).unwrap();
+        let d = Dash::new(vec![5.0], 2.0)
+            .apply(std::slice::from_ref(&pl))
+            .unwrap();
         assert_eq!(d[0].points, vec![[0.0, 0.0], [3.0, 0.0]]);
         assert_eq!(d[1].points, vec![[8.0, 0.0], [13.0, 0.0]]);
         // Zero-length dashes are dots.
         let d = Dash::new(vec![0.0, 10.0], 0.0)
-            .apply(&[pl.clone()])
+            .apply(std::slice::from_ref(&pl))
             .unwrap();
         assert_eq!(d.len(), 11);
         assert!(d.iter().all(|l| l.points[0] == l.points[1]));
         // Zero sum: solid.
-        let d = Dash::new(vec![0.0, 0.0], 0.0).apply(&[pl.clone()]).unwrap();
+        let d = Dash::new(vec![0.0, 0.0], 0.0)
+            .apply(std::slice::from_ref(&pl))
+            .unwrap();
         assert_eq!(d, vec![pl.clone()]);
         assert!(Dash::new(vec![-1.0, 2.0], 0.0)
-            .apply(&[pl.clone()])
+            .apply(std::slice::from_ref(&pl))
             .is_err());
         assert!(Dash::new(vec![1.0, f64::NAN], 0.0).apply(&[pl]).is_err());
     }

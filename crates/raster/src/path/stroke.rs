@@ -176,6 +176,14 @@ impl Stroke {
             }
         }
         contours.retain(|c| c.len() >= 3);
+        // Finite but huge input (|p| near f64::MAX) can overflow in the offsets.
+        if !contours
+            .iter()
+            .flatten()
+            .all(|p| p[0].is_finite() && p[1].is_finite())
+        {
+            return Err(RasterError::NonFinite("stroke outline (overflow)"));
+        }
         Ok(contours)
     }
 }
@@ -557,7 +565,7 @@ mod tests {
         let bevel = stroke(2.0, LineCap::Butt, LineJoin::Bevel)
             .outline_polylines(std::slice::from_ref(&corner), 0.1)
             .unwrap();
-        assert!(!(winding(&bevel, probe) != 0));
+        assert_eq!(winding(&bevel, probe), 0);
         assert!(winding(&bevel, [10.45, -0.45]) != 0); // inside the bevel triangle
     }
 
@@ -565,11 +573,13 @@ mod tests {
     fn degenerate_inputs_do_not_panic() {
         let s = stroke(2.0, LineCap::Round, LineJoin::Round);
         let dot = line(&[[5.0, 5.0], [5.0, 5.0]], false);
-        let c = s.outline_polylines(&[dot.clone()], 0.01).unwrap();
+        let c = s
+            .outline_polylines(std::slice::from_ref(&dot), 0.01)
+            .unwrap();
         assert_eq!(c.len(), 1);
         assert!((area(&c[0]) - PI).abs() < 0.01 * 2.0 * PI);
         let sq = stroke(2.0, LineCap::Square, LineJoin::Round)
-            .outline_polylines(&[dot.clone()], 0.01)
+            .outline_polylines(std::slice::from_ref(&dot), 0.01)
             .unwrap();
         assert!((area(&sq[0]) - 4.0).abs() < 1e-12);
         let butt = stroke(2.0, LineCap::Butt, LineJoin::Round)

@@ -1,12 +1,58 @@
-//! `scanray draw` (being built; see ARCHITECTURE.md).
+//! `scanray draw IN.svg -o OUT.png [--aa exact|ssaa4|none] [--width W]`: renders an SVG
+//! with scanray's rasterizer (`scanray-svg`). Errors are one line (`IN:line:column: what`
+//! for syntax errors); the PNG is written atomically, so a failure leaves no output file.
+//! Skipped features (gradients, text, ...) are reported as warnings on stderr.
 
+use super::output::write_atomic;
 use super::CliError;
+use scanray_raster::Antialias;
+use scanray_svg::{render_svg, SvgOptions};
+use std::path::PathBuf;
+
+/// Antialiasing modes of `scanray draw`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AaMode {
+    /// Exact area coverage of every pixel square.
+    Exact,
+    /// 4×4 supersampling with a box filter.
+    Ssaa4,
+    /// One sample per pixel, at its centre.
+    None,
+}
 
 /// Arguments of `scanray draw`.
 #[derive(Debug, clap::Args)]
-pub struct DrawArgs {}
+pub struct DrawArgs {
+    /// The SVG file to render.
+    pub input: PathBuf,
+    /// The PNG file to write.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Antialiasing.
+    #[arg(long, value_enum, default_value_t = AaMode::Exact)]
+    pub aa: AaMode,
+    /// Output width in pixels; the height keeps the SVG's aspect ratio.
+    #[arg(long)]
+    pub width: Option<u32>,
+}
 
 /// Runs `scanray draw`.
-pub fn run(_args: DrawArgs) -> Result<(), CliError> {
-    Err(CliError("'scanray draw' is not built yet".into()))
+pub fn run(args: DrawArgs) -> Result<(), CliError> {
+    let name = args.input.display().to_string();
+    let data = std::fs::read(&args.input).map_err(|e| CliError(format!("{name}: {e}")))?;
+    let opts = SvgOptions {
+        aa: match args.aa {
+            AaMode::Exact => Antialias::Exact,
+            AaMode::Ssaa4 => Antialias::Supersample(4),
+            AaMode::None => Antialias::None,
+        },
+        width: args.width,
+        ..SvgOptions::default()
+    };
+    let (canvas, warnings) = render_svg(&data, &opts).map_err(|e| CliError(e.with_file(&name)))?;
+    for w in &warnings {
+        eprintln!("scanray: warning: {}", w.with_file(&name));
+    }
+    let png = canvas.encode_png()?;
+    write_atomic(&args.output, &png)
 }

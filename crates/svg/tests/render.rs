@@ -1,0 +1,172 @@
+//! The SVG renderer on small hand-made documents: the coordinate mapping, group opacity
+//! layers, paint order, fill rules, `--width`, warnings for skipped features, and error
+//! positions.
+
+use scanray_raster::{Antialias, Canvas, Point, Rgba8};
+use scanray_svg::{render_svg, SvgError, SvgOptions};
+
+fn render(svg: &str) -> Canvas {
+    let (c, w) = render_svg(svg.as_bytes(), &SvgOptions::default()).unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    c
+}
+
+fn px(c: &Canvas, x: i32, y: i32) -> Rgba8 {
+    c.pixel(Point::new(x, y)).unwrap()
+}
+
+/// SVG pixel (0,0) covers [0,1]²: a unit rect at (2,1) fills exactly pixel (2,1), in every
+/// antialiasing mode; a rect at (0.5, 0) half-covers two pixels.
+#[test]
+fn svg_pixels_map_onto_scanray_pixels() {
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="3">
+        <rect x="2" y="1" width="1" height="1" fill="#ff0000"/>
+        <rect x="0.5" y="2" width="1" height="1" fill="#0000ff"/></svg>"##;
+    for aa in [Antialias::Exact, Antialias::Supersample(4), Antialias::None] {
+        let opts = SvgOptions {
+            aa,
+            ..SvgOptions::default()
+        };
+        let (c, _) = render_svg(svg.as_bytes(), &opts).unwrap();
+        assert_eq!(px(&c, 2, 1), Rgba8::rgb(255, 0, 0), "{aa:?}");
+        for (x, y) in [(1, 1), (3, 1), (2, 0)] {
+            assert_eq!(px(&c, x, y).a, 0, "{aa:?} ({x},{y})");
+        }
+        if aa != Antialias::None {
+            assert_eq!(px(&c, 0, 2).a, 128, "{aa:?}");
+            assert_eq!(px(&c, 1, 2).a, 128, "{aa:?}");
+        }
+    }
+}
+
+/// Group opacity composites the group as one layer: where its two opaque children overlap,
+/// the result is the same as where only one of them is (no double blending).
+#[test]
+fn group_opacity_uses_a_layer() {
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="30" height="10">
+        <g opacity="0.5">
+          <rect x="0" y="0" width="20" height="10" fill="#000000"/>
+          <rect x="10" y="0" width="20" height="10" fill="#000000"/>
+        </g></svg>"##,
+    );
+    assert_eq!(px(&c, 5, 5), px(&c, 15, 5));
+    assert_eq!(px(&c, 15, 5).a, 128);
+    // Per-element fill-opacity, by contrast, blends twice where they overlap.
+    let d = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="30" height="10">
+          <rect x="0" y="0" width="20" height="10" fill="#000000" fill-opacity="0.5"/>
+          <rect x="10" y="0" width="20" height="10" fill="#000000" fill-opacity="0.5"/>
+        </svg>"##,
+    );
+    assert_eq!(px(&d, 5, 5).a, 128);
+    assert_eq!(px(&d, 15, 5).a, 192);
+}
+
+#[test]
+fn fill_rules_and_stroke_over_fill() {
+    // Two nested squares in one path, same direction: NonZero fills the hole, EvenOdd not.
+    let doc = |rule: &str| {
+        format!(
+            r##"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
+            <path fill-rule="{rule}" fill="#00ff00" d="M0 0H10V10H0Z M3 3H7V7H3Z"/></svg>"##
+        )
+    };
+    assert_eq!(px(&render(&doc("nonzero")), 5, 5).g, 255);
+    assert_eq!(px(&render(&doc("evenodd")), 5, 5).a, 0);
+    // The stroke is painted over the fill (default paint-order).
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
+        <rect x="2" y="2" width="6" height="6" fill="#00ff00" stroke="#0000ff" stroke-width="2"/>
+        </svg>"##,
+    );
+    assert_eq!(px(&c, 2, 5), Rgba8::rgb(0, 0, 255));
+    assert_eq!(px(&c, 5, 5), Rgba8::rgb(0, 255, 0));
+    assert_eq!(px(&c, 0, 5).a, 0);
+}
+
+/// A stroke under a non-uniform scale is the transformed pen: scale(4,1) of a vertical
+/// line of width 1 covers 4 pixels horizontally.
+#[test]
+fn stroke_follows_the_transform() {
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="10">
+        <line transform="scale(4 1)" x1="2.5" y1="0" x2="2.5" y2="10"
+              stroke="#000000" stroke-width="1"/></svg>"##,
+    );
+    for x in 0..20 {
+        let a = px(&c, x, 5).a;
+        assert_eq!(a, if (8..12).contains(&x) { 255 } else { 0 }, "x={x}");
+    }
+}
+
+#[test]
+fn width_override_keeps_the_aspect_ratio() {
+    let svg = br##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 200 100">
+        <rect x="0" y="0" width="100" height="100" fill="#ff0000"/></svg>"##;
+    let opts = SvgOptions {
+        width: Some(50),
+        ..SvgOptions::default()
+    };
+    let (c, _) = render_svg(svg, &opts).unwrap();
+    assert_eq!((c.width(), c.height()), (50, 25));
+    assert_eq!(px(&c, 24, 24).r, 255);
+    assert_eq!(px(&c, 25, 0).a, 0);
+    let zero = SvgOptions {
+        width: Some(0),
+        ..SvgOptions::default()
+    };
+    assert!(matches!(render_svg(svg, &zero), Err(SvgError::Options(_))));
+}
+
+#[test]
+fn skipped_features_are_warnings() {
+    let svg = br##"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
+      <linearGradient id="g"><stop offset="0" stop-color="red"/><stop offset="1" stop-color="blue"/></linearGradient>
+      <rect id="r" width="5" height="5" fill="url(#g)"/>
+      <text x="1" y="8">hi</text>
+      <rect width="10" height="10" fill="none" stroke="#000" stroke-linejoin="miter-clip"/>
+    </svg>"##;
+    let (_, w) = render_svg(svg, &SvgOptions::default()).unwrap();
+    let msgs: Vec<String> = w.iter().map(|w| w.with_file("f.svg")).collect();
+    assert!(
+        msgs.iter()
+            .any(|m| m.contains("path 'r'") && m.contains("gradient")),
+        "{msgs:?}"
+    );
+    assert!(
+        msgs.iter().any(|m| m.starts_with("f.svg:4:7: <text>")),
+        "{msgs:?}"
+    );
+    assert!(msgs.iter().any(|m| m.contains("miter-clip")), "{msgs:?}");
+}
+
+#[test]
+fn errors_carry_positions() {
+    let bad = b"<svg xmlns=\"http://www.w3.org/2000/svg\">\n  <rect x=\"1\"\n  </svg>";
+    match render_svg(bad, &SvgOptions::default()) {
+        Err(e @ SvgError::Syntax { line: 3, .. }) => {
+            assert!(e.with_file("a.svg").starts_with("a.svg:3:"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let not_utf8 = b"<svg>\n  \xff</svg>";
+    assert!(matches!(
+        render_svg(not_utf8, &SvgOptions::default()),
+        Err(SvgError::Syntax {
+            line: 2,
+            column: 3,
+            ..
+        })
+    ));
+    let not_svg = b"<html/>";
+    assert!(matches!(
+        render_svg(not_svg, &SvgOptions::default()),
+        Err(SvgError::Syntax {
+            line: 1,
+            column: 1,
+            ..
+        })
+    ));
+    assert!(render_svg(b"", &SvgOptions::default()).is_err());
+}

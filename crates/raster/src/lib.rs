@@ -34,10 +34,8 @@ pub mod path;
 pub mod span;
 pub mod polygon;
 pub mod aa;
-pub mod aa;
 
 pub use canvas::{Canvas, Rgba8};
-pub use canvas::{render_downsampled, BlendSpace, DownsampleFilter, PolygonPainter};
 pub use canvas::{render_downsampled, BlendSpace, DownsampleFilter, PolygonPainter};
 pub use circle::{
     circle_points, circle_points_clipped, disk_spans, disk_spans_clipped, CirclePoints,
@@ -48,7 +46,6 @@ pub use error::RasterError;
 pub use geom::{Point, Rect};
 pub use line::{line_points, line_points_clipped, LinePoints};
 pub use span::Span;
-pub use aa::{disk_coverage, ellipse_coverage, ring_coverage, wu_line};
 pub use aa::{disk_coverage, ellipse_coverage, ring_coverage, wu_line};
 pub use polygon::{
     polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias, FillRule,

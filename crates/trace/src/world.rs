@@ -15,10 +15,10 @@
 //! with the lower index wins (the loop shrinks `t_max` to each hit's `t` and the test is
 //! strict), so any acceleration structure must keep that rule to keep images identical.
 
-use crate::scene::Object;
-use crate::shape::Primitive;
 use crate::accel::ShapeBvh;
 use crate::robust::next_float_up;
+use crate::scene::Object;
+use crate::shape::Primitive;
 use crate::{Aabb, Hit, Ray, Shape};
 
 /// Bounded objects needed before the intersector builds a BVH (below, a linear loop is as fast).
@@ -91,7 +91,7 @@ impl Entry<'_> {
             Entry::Prim(Primitive::Sphere(s)) => s.intersect(ray, t_min, t_max),
             Entry::Prim(Primitive::Plane(s)) => s.intersect(ray, t_min, t_max),
             Entry::Prim(Primitive::Triangle(s)) => s.intersect(ray, t_min, t_max),
-            Entry::Prim(Primitive::AxisBox(s)) => s.intersect(ray, t_min, t_max),
+            Entry::Prim(Primitive::AxisBox(s)) => s.intersect_inv(ray, br.inv_dir, t_min, t_max),
             Entry::Dyn(s, b) => {
                 if b.is_finite() && !br.overlaps(b, t_min, t_max) {
                     return None;
@@ -107,7 +107,7 @@ impl Entry<'_> {
             Entry::Prim(Primitive::Sphere(s)) => s.hits_any(ray, t_min, t_max),
             Entry::Prim(Primitive::Plane(s)) => s.hits_any(ray, t_min, t_max),
             Entry::Prim(Primitive::Triangle(s)) => s.hits_any(ray, t_min, t_max),
-            Entry::Prim(Primitive::AxisBox(s)) => s.hits_any(ray, t_min, t_max),
+            Entry::Prim(Primitive::AxisBox(s)) => s.hits_any_inv(ray, br.inv_dir, t_min, t_max),
             Entry::Dyn(s, b) => {
                 (!b.is_finite() || br.overlaps(b, t_min, t_max)) && s.hits_any(ray, t_min, t_max)
             }
@@ -157,7 +157,12 @@ impl<'a> SceneIntersector<'a> {
             boxes.clear();
         }
         let bvh = ShapeBvh::build(&boxes);
-        Self { objects, entries, bounded, bvh }
+        Self {
+            objects,
+            entries,
+            bounded,
+            bvh,
+        }
     }
 
     /// The objects.
@@ -205,7 +210,9 @@ impl<'a> SceneIntersector<'a> {
             .iter()
             .any(|(e, _)| e.hits_any(ray, &br, t_min, t_max))
             || self.bvh.any(ray, t_min, t_max, |item| {
-                self.bounded[item as usize].0.hits_any(ray, &br, t_min, t_max)
+                self.bounded[item as usize]
+                    .0
+                    .hits_any(ray, &br, t_min, t_max)
             })
     }
 }

@@ -39,7 +39,11 @@ fn scale_invariance_at_1e_minus_3_and_1e3() {
     for (w, h, samples) in [(96, 72, 1), (48, 36, 4)] {
         let base = render(&demo_scene(w, h, samples, 1.0), &RenderOptions::default()).unwrap();
         // the scene must exercise the mirror, glass and shadows: not a flat image
-        assert!(base.stats.rays > 2 * (w * h * samples) as u64, "{}", base.stats.rays);
+        assert!(
+            base.stats.rays > 2 * (w * h * samples) as u64,
+            "{}",
+            base.stats.rays
+        );
         for s in [1e-3, 1e3] {
             let img = render(&demo_scene(w, h, samples, s), &RenderOptions::default()).unwrap();
             // 1e-3 and 1e3 are not powers of two, so the rounding differs; the offsets scale

@@ -54,7 +54,12 @@ impl AxisBox {
 
     #[inline]
     fn slabs(&self, ray: &Ray) -> Option<Slabs> {
-        let inv = ray.dir.recip();
+        self.slabs_inv(ray, ray.dir.recip())
+    }
+
+    /// The slab test with the reciprocal direction `inv = 1/ray.dir` precomputed.
+    #[inline]
+    fn slabs_inv(&self, ray: &Ray, inv: DVec3) -> Option<Slabs> {
         let mut s = Slabs {
             t_enter: f64::NEG_INFINITY,
             t_exit: f64::INFINITY,
@@ -79,6 +84,37 @@ impl AxisBox {
             }
         }
         (s.t_enter <= s.t_exit).then_some(s)
+    }
+}
+
+impl AxisBox {
+    /// [`Shape::intersect`] with `inv = ray.dir.recip()` precomputed (bit-identical result).
+    #[inline]
+    pub fn intersect_inv(&self, ray: &Ray, inv: DVec3, t_min: f64, t_max: f64) -> Option<Hit> {
+        let s = self.slabs_inv(ray, inv)?;
+        Self::pick(s, t_min, t_max)
+    }
+
+    /// [`Shape::hits_any`] with `inv = ray.dir.recip()` precomputed.
+    #[inline]
+    pub fn hits_any_inv(&self, ray: &Ray, inv: DVec3, t_min: f64, t_max: f64) -> bool {
+        self.intersect_inv(ray, inv, t_min, t_max).is_some()
+    }
+
+    #[inline]
+    fn pick(s: Slabs, t_min: f64, t_max: f64) -> Option<Hit> {
+        // prim encodes the face: 2·axis + (1 when the ray leaves through it)
+        let (t, face) = if s.t_enter > t_min {
+            (s.t_enter, 2 * s.enter_axis as u32)
+        } else {
+            (s.t_exit, 2 * s.exit_axis as u32 + 1)
+        };
+        (t > t_min && t < t_max && t.is_finite()).then_some(Hit {
+            t,
+            prim: face,
+            u: 0.0,
+            v: 0.0,
+        })
     }
 }
 

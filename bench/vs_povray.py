@@ -16,8 +16,8 @@ POV-Ray is left-handed, so every point and vector is mirrored in x (x -> -x); th
 camera is then the standard `right x*aspect, up y` one with the same vertical fov (POV's
 `angle` is horizontal: 2 atan(tan(fov/2) aspect)).
 
-Times are whole-process wall times (the minimum of --repeat runs), single-threaded
-(POV-Ray +WT1, scanray --threads 1) and on all threads. The image difference is
+Times are whole-process wall times and CPU times (user + sys; the minimum of --repeat
+runs), single-threaded (POV-Ray +WT1, scanray --threads 1) and on all threads. The image difference is
 measured at the first size, on the 8-bit sRGB PNGs: the mean absolute difference per
 channel (in 1/255 units) and the share of pixels with any channel off by more than 8/255.
 """
@@ -25,6 +25,7 @@ channel (in 1/255 units) and the share of pixels with any channel off by more th
 import argparse
 import math
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -126,12 +127,19 @@ def to_pov(scene, width, height):
 
 
 def wall(cmd, repeat):
-    best = math.inf
+    """(wall seconds, CPU seconds = user + sys of the child), each the minimum of `repeat`
+    runs. CPU time is reported too because on a shared machine wall time mostly measures
+    the other load."""
+    best, best_cpu = math.inf, math.inf
     for _ in range(repeat):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         best = min(best, time.perf_counter() - t0)
-    return best
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+        best_cpu = min(best_cpu, cpu)
+    return best, best_cpu
 
 
 def pov_cmd(pov_file, out_png, w, h, threads):
@@ -180,8 +188,9 @@ def main():
     ver = next((l for l in (ver.stdout + ver.stderr).splitlines() if l.startswith("POV-Ray")), "?")
     print("machine: %d logical CPUs; %s; scanray %s" % (ncpu, ver, scanray))
     print()
-    print("| scene | size | threads | POV-Ray s | scanray s | POV-Ray / scanray |")
-    print("|---|---|---|---:|---:|---:|")
+    print("| scene | size | threads | POV-Ray wall s | scanray wall s | wall ratio "
+          "| POV-Ray CPU s | scanray CPU s | CPU ratio |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|")
     diffs = {}
     for name in names:
         toml = os.path.join(scene_dir, name + ".toml")
@@ -197,8 +206,9 @@ def main():
                 tp = wall(pov_cmd(pov, p_png, w, h, threads), args.repeat)
                 ts = wall(ray_cmd(scanray, toml, s_png, w, h, threads), args.repeat)
                 label = "1" if threads else "all (%d)" % ncpu
-                print("| %s | %dx%d | %s | %.2f | %.2f | %.2fx |" % (name, w, h, label, tp, ts,
-                                                                  tp / ts), flush=True)
+                print("| %s | %dx%d | %s | %.2f | %.2f | %.2fx | %.2f | %.2f | %.2fx |"
+                      % (name, w, h, label, tp[0], ts[0], tp[0] / ts[0], tp[1], ts[1],
+                         tp[1] / max(ts[1], 1e-9)), flush=True)
                 if (w, h) == sizes[0] and threads == 1:
                     diffs[name] = image_diff(p_png, s_png)
     print()

@@ -13,6 +13,7 @@
 
 pub mod demo;
 pub mod error;
+pub mod mesh_object;
 pub mod node;
 pub mod objects;
 pub mod parse;

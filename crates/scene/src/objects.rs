@@ -83,6 +83,7 @@ pub fn parse_object(
         "triangle" => triangle(t, ctx),
         "polygon" => polygon(t, ctx),
         "box" => axis_box(t, ctx),
+        "mesh" => crate::mesh_object::mesh(t, ctx),
         other => Err(t.error(
             &kind_span,
             format!(

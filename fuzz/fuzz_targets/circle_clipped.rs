@@ -13,7 +13,10 @@ fuzz_target!(|v: ([i32; 6], u32)| {
         assert!(clip.contains(p), "{p:?} outside {clip:?}");
     }
     for s in disk_spans_clipped((cx, cy), r, clip).take(1 << 12) {
-        assert!(s.x0 < s.x1 && s.x0 >= clip.x0 && s.x1 <= clip.x1, "{s:?} {clip:?}");
+        assert!(
+            s.x0 < s.x1 && s.x0 >= clip.x0 && s.x1 <= clip.x1,
+            "{s:?} {clip:?}"
+        );
         assert!(s.y >= clip.y0 && s.y < clip.y1);
     }
 });

@@ -207,14 +207,46 @@ struct Arc {
 }
 
 const ARCS: [Arc; 8] = [
-    Arc { swapped: false, sa: 1, sb: 1 },
-    Arc { swapped: false, sa: -1, sb: 1 },
-    Arc { swapped: false, sa: 1, sb: -1 },
-    Arc { swapped: false, sa: -1, sb: -1 },
-    Arc { swapped: true, sa: 1, sb: 1 },
-    Arc { swapped: true, sa: -1, sb: 1 },
-    Arc { swapped: true, sa: 1, sb: -1 },
-    Arc { swapped: true, sa: -1, sb: -1 },
+    Arc {
+        swapped: false,
+        sa: 1,
+        sb: 1,
+    },
+    Arc {
+        swapped: false,
+        sa: -1,
+        sb: 1,
+    },
+    Arc {
+        swapped: false,
+        sa: 1,
+        sb: -1,
+    },
+    Arc {
+        swapped: false,
+        sa: -1,
+        sb: -1,
+    },
+    Arc {
+        swapped: true,
+        sa: 1,
+        sb: 1,
+    },
+    Arc {
+        swapped: true,
+        sa: -1,
+        sb: 1,
+    },
+    Arc {
+        swapped: true,
+        sa: 1,
+        sb: -1,
+    },
+    Arc {
+        swapped: true,
+        sa: -1,
+        sb: -1,
+    },
 ];
 
 /// The pixels of [`circle_points`] inside a clip rect, at a cost independent of the radius
@@ -291,8 +323,54 @@ impl CirclePointsClipped {
     }
 }
 
+impl CirclePointsClipped {
+    /// Runs the rest of the current arc through `f` in a tight loop.
+    #[inline]
+    fn drain_arc<Acc, F: FnMut(Acc, Point) -> Acc>(&mut self, mut acc: Acc, f: &mut F) -> Acc {
+        let arc = self.arc;
+        let (mut a, mut b, mut d, mut de, mut dse) = (self.a, self.b, self.d, self.de, self.dse);
+        // Image of (a, b) = origin + a·ua + b·ub, with unit vectors per arc.
+        let (ua, ub) = if arc.swapped {
+            ((0, arc.sa), (arc.sb, 0))
+        } else {
+            ((arc.sa, 0), (0, arc.sb))
+        };
+        let end = self.last;
+        while a <= end && a <= b - self.strict {
+            let x = self.cx + ua.0 * a + ub.0 * b;
+            let y = self.cy + ua.1 * a + ub.1 * b;
+            acc = f(acc, Point::new(x as i32, y as i32));
+            if d <= 0 {
+                d += de;
+                dse += 8;
+            } else {
+                d += dse;
+                dse += 16;
+                b -= 1;
+            }
+            de += 8;
+            a += 1;
+        }
+        (self.a, self.b, self.d, self.de, self.dse) = (a, b, d, de, dse);
+        acc
+    }
+}
+
 impl Iterator for CirclePointsClipped {
     type Item = Point;
+
+    /// Internal iteration: each arc in a tight loop (what `Canvas::draw_circle` runs).
+    #[inline]
+    fn fold<Acc, F: FnMut(Acc, Point) -> Acc>(mut self, init: Acc, mut f: F) -> Acc {
+        let mut acc = self.drain_arc(init, &mut f);
+        while self.next_arc < ARCS.len() {
+            let arc = ARCS[self.next_arc];
+            self.next_arc += 1;
+            self.start_arc(arc);
+            acc = self.drain_arc(acc, &mut f);
+        }
+        acc
+    }
 
     #[inline]
     fn next(&mut self) -> Option<Point> {
@@ -410,6 +488,8 @@ impl Iterator for DiskSpans {
             let w = self.half_width((y - self.cy).abs());
             let x0 = (self.cx - w).max(self.xlo);
             let x1 = (self.cx + w).min(self.xhi) + 1;
+            // The row range was cut to rows that reach the clip (see `disk_spans_clipped`).
+            debug_assert!(x0 < x1, "row {y} visited without a visible span");
             if x0 < x1 {
                 // Clipped to a rect of i32 bounds, so every value fits.
                 return Some(Span {
@@ -433,7 +513,11 @@ impl Iterator for DiskSpans {
 /// assert_eq!(s, [Span { y: -1, x0: 0, x1: 1 }, Span { y: 0, x0: -1, x1: 2 }, Span { y: 1, x0: 0, x1: 1 }]);
 /// ```
 pub fn disk_spans(center: impl Into<Point>, radius: u32) -> DiskSpans {
-    disk_spans_clipped(center, radius, Rect::new(i32::MIN, i32::MIN, i32::MAX, i32::MAX))
+    disk_spans_clipped(
+        center,
+        radius,
+        Rect::new(i32::MIN, i32::MIN, i32::MAX, i32::MAX),
+    )
 }
 
 /// [`disk_spans`] clipped to `clip`; cost proportional to the visible rows.
@@ -445,14 +529,27 @@ pub fn disk_spans_clipped(center: impl Into<Point>, radius: u32, clip: Rect) -> 
         cy,
         r,
         octant_end: octant_end(radius),
-        y: (cy - r).max(clip.y0 as i64),
-        y_end: (cy + r).min(clip.y1 as i64 - 1),
+        y: 0,
+        y_end: -1,
         xlo: clip.x0 as i64,
         xhi: clip.x1 as i64 - 1,
     };
     if clip.is_empty() {
-        it.y_end = it.y - 1;
+        return it;
     }
+    // Only rows whose span reaches the clip's columns: a row at offset t reaches them iff its
+    // half-width w(t) >= need. w never increases with t, and by the circle's x↔y symmetry the
+    // last such row offset is w(need) itself, so no invisible row is ever visited.
+    let need = (cx - it.xhi).max(it.xlo - cx);
+    let t_max = if need <= 0 {
+        r
+    } else if need > r {
+        return it;
+    } else {
+        it.half_width(need)
+    };
+    it.y = (cy - t_max).max(clip.y0 as i64);
+    it.y_end = (cy + t_max).min(clip.y1 as i64 - 1);
     it
 }
 
@@ -462,7 +559,17 @@ mod tests {
 
     #[test]
     fn isqrt_is_exact_near_squares() {
-        for s in [0u128, 1, 2, 3, 1000, 1 << 31, (1 << 32) - 1, 1 << 40, (1 << 63) + 12345] {
+        for s in [
+            0u128,
+            1,
+            2,
+            3,
+            1000,
+            1 << 31,
+            (1 << 32) - 1,
+            1 << 40,
+            (1 << 63) + 12345,
+        ] {
             let sq = s * s;
             assert_eq!(isqrt_u128(sq), s);
             if s > 0 {

@@ -8,8 +8,8 @@
 
 use crate::canvas::premultiply;
 use crate::{
-    circle_points_clipped, disk_spans_clipped, ellipse_points, line_points_clipped, Canvas,
-    Point, RasterError, Rgba8,
+    circle_points_clipped, disk_spans_clipped, ellipse_points, line_points_clipped, Canvas, Point,
+    RasterError, Rgba8,
 };
 
 impl Canvas {
@@ -20,13 +20,13 @@ impl Canvas {
             let px = premultiply(color);
             let w = self.width() as usize;
             let data = self.data_mut();
-            for p in points {
+            points.for_each(|p| {
                 debug_assert!(p.x >= 0 && p.y >= 0);
                 let i = (p.y as usize * w + p.x as usize) * 4;
                 if let Some(dst) = data.get_mut(i..i + 4) {
                     dst.copy_from_slice(&px);
                 }
-            }
+            });
         } else {
             for p in points {
                 self.plot(p, color);

@@ -111,6 +111,27 @@ impl Iterator for LinePoints {
         Some(p)
     }
 
+    /// Internal iteration: the same loop with the state in registers (this is what
+    /// `for_each` and `Canvas::draw_line` run).
+    #[inline]
+    fn fold<Acc, F: FnMut(Acc, Point) -> Acc>(self, init: Acc, mut f: F) -> Acc {
+        let (mut x, mut y, mut d) = (self.x, self.y, self.d);
+        let ((mx, my), (nx, ny)) = (self.major, self.minor);
+        let mut acc = init;
+        for _ in 0..self.remaining {
+            acc = f(acc, Point::new(x, y));
+            d += self.inc;
+            x = x.wrapping_add(mx);
+            y = y.wrapping_add(my);
+            if d >= 0 {
+                d -= self.dec;
+                x = x.wrapping_add(nx);
+                y = y.wrapping_add(ny);
+            }
+        }
+        acc
+    }
+
     #[inline]
     fn size_hint(&self) -> (usize, Option<usize>) {
         let n = usize::try_from(self.remaining).unwrap_or(usize::MAX);
@@ -295,7 +316,12 @@ mod tests {
 
     #[test]
     fn closed_form_k_matches_the_walk() {
-        for (p0, p1) in [((0, 0), (7, 3)), ((0, 0), (7, -3)), ((5, 1), (-4, 2)), ((0, 0), (2, 1))] {
+        for (p0, p1) in [
+            ((0, 0), (7, 3)),
+            ((0, 0), (7, -3)),
+            ((5, 1), (-4, 2)),
+            ((0, 0), (2, 1)),
+        ] {
             let s = Setup::new(p0.into(), p1.into());
             let pts: Vec<Point> = line_points(p0, p1).collect();
             for (i, p) in pts.iter().enumerate() {

@@ -72,11 +72,20 @@ fn radii_0_to_2000_match_the_closed_form_exactly_once() {
 
 #[test]
 fn zero_radius_is_one_pixel() {
-    assert_eq!(circle_points((3, 4), 0).collect::<Vec<_>>(), [Point::new(3, 4)]);
+    assert_eq!(
+        circle_points((3, 4), 0).collect::<Vec<_>>(),
+        [Point::new(3, 4)]
+    );
     let clip = Rect::new(0, 0, 10, 10);
-    assert_eq!(circle_points_clipped((3, 4), 0, clip).collect::<Vec<_>>(), [Point::new(3, 4)]);
+    assert_eq!(
+        circle_points_clipped((3, 4), 0, clip).collect::<Vec<_>>(),
+        [Point::new(3, 4)]
+    );
     assert_eq!(circle_points_clipped((30, 4), 0, clip).count(), 0);
-    assert_eq!(disk_spans((3, 4), 0).collect::<Vec<_>>(), [Span { y: 4, x0: 3, x1: 4 }]);
+    assert_eq!(
+        disk_spans((3, 4), 0).collect::<Vec<_>>(),
+        [Span { y: 4, x0: 3, x1: 4 }]
+    );
 }
 
 #[test]
@@ -96,13 +105,23 @@ fn huge_radii_do_not_overflow() {
     let got: BTreeSet<Point> = circle_points_clipped(c, 4_000_000_000, clip).collect();
     assert!(!got.is_empty());
     for p in &got {
-        assert!(on_circle(4_000_000_000, p.x as i64, p.y as i64 - i32::MIN as i64));
+        assert!(on_circle(
+            4_000_000_000,
+            p.x as i64,
+            p.y as i64 - i32::MIN as i64
+        ));
     }
     assert_eq!(got.len(), 1000);
     // The unclipped iterator skips unrepresentable pixels instead of wrapping.
-    let first: Vec<Point> = circle_points((i32::MAX, i32::MAX), u32::MAX).take(10).collect();
+    let first: Vec<Point> = circle_points((i32::MAX, i32::MAX), u32::MAX)
+        .take(10)
+        .collect();
     for p in &first {
-        assert!(on_circle(u32::MAX as i64, p.x as i64 - i32::MAX as i64, p.y as i64 - i32::MAX as i64));
+        assert!(on_circle(
+            u32::MAX as i64,
+            p.x as i64 - i32::MAX as i64,
+            p.y as i64 - i32::MAX as i64
+        ));
     }
 }
 
@@ -114,7 +133,12 @@ fn clipped_moderate_radii_equal_the_filtered_circle() {
         let c = Point::new(rng.gen_range(-50..50), rng.gen_range(-50..50));
         let x0 = rng.gen_range(-400..400);
         let y0 = rng.gen_range(-400..400);
-        let clip = Rect::new(x0, y0, x0 + rng.gen_range(-5..500), y0 + rng.gen_range(-5..500));
+        let clip = Rect::new(
+            x0,
+            y0,
+            x0 + rng.gen_range(-5..500),
+            y0 + rng.gen_range(-5..500),
+        );
         let got: Vec<Point> = circle_points_clipped(c, r, clip).collect();
         let mut sorted = got.clone();
         sorted.sort();
@@ -132,8 +156,15 @@ fn clipped_huge_coordinates_match_the_closed_form() {
     let big = 1_000_000_000i64;
     let mut visible = 0;
     for case in 0..600 {
-        let r = if case % 3 == 0 { rng.gen_range(0..2000u32) } else { rng.gen_range(0..=1_000_000_000u32) };
-        let c = Point::new(rng.gen_range(-big..=big) as i32, rng.gen_range(-big..=big) as i32);
+        let r = if case % 3 == 0 {
+            rng.gen_range(0..2000u32)
+        } else {
+            rng.gen_range(0..=1_000_000_000u32)
+        };
+        let c = Point::new(
+            rng.gen_range(-big..=big) as i32,
+            rng.gen_range(-big..=big) as i32,
+        );
         let (w, h) = (rng.gen_range(0..48i64), rng.gen_range(0..48i64));
         // Mostly rects placed on the circle, some anywhere.
         let (px, py) = if case % 5 != 0 {
@@ -165,7 +196,10 @@ fn clipped_huge_coordinates_match_the_closed_form() {
         assert_eq!(sorted, want, "r={r} c={c:?} clip={clip:?}");
         visible += got.len();
     }
-    assert!(visible > 5000, "too few visible pixels exercised: {visible}");
+    assert!(
+        visible > 5000,
+        "too few visible pixels exercised: {visible}"
+    );
 }
 
 #[test]
@@ -177,7 +211,11 @@ fn a_huge_circle_through_a_small_window() {
     let got: Vec<Point> = circle_points_clipped(c, r, clip).collect();
     assert!(got.len() >= 500);
     for p in &got {
-        assert!(on_circle(r as i64, p.x as i64 - 250, p.y as i64 - c.y as i64));
+        assert!(on_circle(
+            r as i64,
+            p.x as i64 - 250,
+            p.y as i64 - c.y as i64
+        ));
     }
     let cols: BTreeSet<i32> = got.iter().map(|p| p.x).collect();
     assert_eq!(cols.len(), 500);
@@ -217,11 +255,20 @@ fn clipped_disk_spans_are_the_clipped_spans() {
         let c = Point::new(rng.gen_range(-100..100), rng.gen_range(-100..100));
         let x0 = rng.gen_range(-300..300);
         let y0 = rng.gen_range(-300..300);
-        let clip = Rect::new(x0, y0, x0 + rng.gen_range(-5..400), y0 + rng.gen_range(-5..400));
+        let clip = Rect::new(
+            x0,
+            y0,
+            x0 + rng.gen_range(-5..400),
+            y0 + rng.gen_range(-5..400),
+        );
         let got: Vec<Span> = disk_spans_clipped(c, r, clip).collect();
         let want: Vec<Span> = disk_spans(c, r)
             .filter(|s| s.y >= clip.y0 && s.y < clip.y1)
-            .map(|s| Span { y: s.y, x0: s.x0.max(clip.x0), x1: s.x1.min(clip.x1) })
+            .map(|s| Span {
+                y: s.y,
+                x0: s.x0.max(clip.x0),
+                x1: s.x1.min(clip.x1),
+            })
             .filter(|s| s.x0 < s.x1)
             .collect();
         assert_eq!(got, want, "r={r} c={c:?} clip={clip:?}");
@@ -264,5 +311,27 @@ proptest! {
             prop_assert!(clip.contains(p));
             prop_assert!(on_circle(r as i64, (p.x - cx) as i64, (p.y - cy) as i64));
         }
+    }
+}
+
+#[test]
+fn internal_iteration_matches_external() {
+    let mut rng = Pcg64::seed_from_u64(12);
+    for _ in 0..2000 {
+        let r = rng.gen_range(0..300u32);
+        let c = Point::new(rng.gen_range(-300..300), rng.gen_range(-300..300));
+        let clip = Rect::new(-100, -200, 150, 120);
+        let mut it = circle_points_clipped(c, r, clip);
+        let mut ext = Vec::new();
+        for _ in 0..rng.gen_range(0..40) {
+            ext.extend(it.next());
+        }
+        it.for_each(|p| ext.push(p));
+        let mut want = Vec::new();
+        // A `for` loop drives `next`.
+        for p in circle_points_clipped(c, r, clip) {
+            want.push(p);
+        }
+        assert_eq!(ext, want);
     }
 }

@@ -30,8 +30,10 @@ fn oracle_quadrant(a: i128, b: i128) -> Vec<(i128, i128)> {
             (0..=a).map(|u| (u, 0)).collect()
         };
     }
-    let col_nearest = |u: i128| (1 + isqrt((4 * b * b * (a * a - u * u) / (a * a)) as u128) as i128) / 2;
-    let row_nearest = |w: i128| (1 + isqrt((4 * a * a * (b * b - w * w) / (b * b)) as u128) as i128) / 2;
+    let col_nearest =
+        |u: i128| (1 + isqrt((4 * b * b * (a * a - u * u) / (a * a)) as u128) as i128) / 2;
+    let row_nearest =
+        |w: i128| (1 + isqrt((4 * a * a * (b * b - w * w) / (b * b)) as u128) as i128) / 2;
     let mut out = vec![(0, b)];
     let (mut u, mut v) = (0, b);
     while u < a && v > 0 && 2 * b * b * (u + 1) < a * a * (2 * v - 1) {
@@ -84,7 +86,11 @@ fn connected(set: &BTreeSet<Point>) -> bool {
 fn check(a: u32, b: u32) -> BTreeSet<Point> {
     let got: Vec<Point> = ellipse_points((0, 0), a, b).unwrap().collect();
     let set: BTreeSet<Point> = got.iter().copied().collect();
-    assert_eq!(set.len(), got.len(), "a={a} b={b}: a pixel was yielded twice");
+    assert_eq!(
+        set.len(),
+        got.len(),
+        "a={a} b={b}: a pixel was yielded twice"
+    );
     let sorted: Vec<Point> = set.iter().copied().collect();
     assert_eq!(sorted, oracle(a, b), "a={a} b={b}");
     set
@@ -97,9 +103,13 @@ fn all_semi_axes_up_to_80_match_the_rule_once_each_and_connected() {
             let set = check(a, b);
             assert!(connected(&set), "a={a} b={b} not 8-connected");
             for p in &set {
-                assert!(set.contains(&Point::new(-p.x, p.y)) && set.contains(&Point::new(p.x, -p.y)));
+                assert!(
+                    set.contains(&Point::new(-p.x, p.y)) && set.contains(&Point::new(p.x, -p.y))
+                );
             }
-            assert!(set.contains(&Point::new(a as i32, 0)) && set.contains(&Point::new(0, b as i32)));
+            assert!(
+                set.contains(&Point::new(a as i32, 0)) && set.contains(&Point::new(0, b as i32))
+            );
         }
     }
 }
@@ -128,7 +138,10 @@ fn equal_axes_are_close_to_the_circle() {
         assert!(diff <= 16, "r={r}: {diff} differing pixels");
         for p in e.symmetric_difference(&c) {
             let (x, y) = (p.x.abs(), p.y.abs());
-            assert!((x - y).abs() <= 2, "r={r}: {p:?} differs away from the diagonal");
+            assert!(
+                (x - y).abs() <= 2,
+                "r={r}: {p:?} differs away from the diagonal"
+            );
         }
     }
 }

@@ -26,7 +26,10 @@ fn oracle_minor(m0: i64, n0: i64, dm: i64, dn: i64, m: i64) -> i64 {
         return n0;
     }
     // n(m) = (n0·dm + (m − m0)·dn) / dm; make the denominator positive.
-    let (mut num, mut den) = (n0 as i128 * dm as i128 + (m - m0) as i128 * dn as i128, dm as i128);
+    let (mut num, mut den) = (
+        n0 as i128 * dm as i128 + (m - m0) as i128 * dn as i128,
+        dm as i128,
+    );
     if den < 0 {
         num = -num;
         den = -den;
@@ -39,9 +42,15 @@ fn oracle_minor(m0: i64, n0: i64, dm: i64, dn: i64, m: i64) -> i64 {
 fn oracle_point(p0: Point, p1: Point, m: i64) -> Point {
     let (dx, dy) = (p1.x as i64 - p0.x as i64, p1.y as i64 - p0.y as i64);
     if dx.abs() >= dy.abs() {
-        Point::new(m as i32, oracle_minor(p0.x as i64, p0.y as i64, dx, dy, m) as i32)
+        Point::new(
+            m as i32,
+            oracle_minor(p0.x as i64, p0.y as i64, dx, dy, m) as i32,
+        )
     } else {
-        Point::new(oracle_minor(p0.y as i64, p0.x as i64, dy, dx, m) as i32, m as i32)
+        Point::new(
+            oracle_minor(p0.y as i64, p0.x as i64, dy, dx, m) as i32,
+            m as i32,
+        )
     }
 }
 
@@ -113,7 +122,10 @@ fn tie_rule_examples() {
     let ym2: Vec<Point> = line_points((1, 0), (0, 2)).collect();
     assert_eq!(ym2, [(1, 0), (0, 1), (0, 2)].map(Point::from));
     // Equal endpoints.
-    assert_eq!(line_points((7, -3), (7, -3)).collect::<Vec<_>>(), [Point::new(7, -3)]);
+    assert_eq!(
+        line_points((7, -3), (7, -3)).collect::<Vec<_>>(),
+        [Point::new(7, -3)]
+    );
 }
 
 fn random_i32(rng: &mut Pcg64) -> i32 {
@@ -155,7 +167,11 @@ fn seeded_random_endpoints_across_the_i32_range() {
         }
         let tail: Vec<Point> = line_points(p1, p0).take(k).collect();
         for (j, p) in tail.iter().enumerate() {
-            assert_eq!(*p, oracle_major(j as i64, p1, p0), "reverse {p0:?} {p1:?} step {j}");
+            assert_eq!(
+                *p,
+                oracle_major(j as i64, p1, p0),
+                "reverse {p0:?} {p1:?} step {j}"
+            );
         }
         assert_eq!(head[0], p0);
         assert_eq!(tail[0], p1);
@@ -223,7 +239,12 @@ fn clipped_small_coordinates_equal_the_filtered_line() {
         let p1 = Point::new(rng.gen_range(-60..60), rng.gen_range(-60..60));
         let x0 = rng.gen_range(-70..70);
         let y0 = rng.gen_range(-70..70);
-        let clip = Rect::new(x0, y0, x0 + rng.gen_range(-3..80), y0 + rng.gen_range(-3..80));
+        let clip = Rect::new(
+            x0,
+            y0,
+            x0 + rng.gen_range(-3..80),
+            y0 + rng.gen_range(-3..80),
+        );
         let got: Vec<Point> = line_points_clipped(p0, p1, clip).collect();
         let want: Vec<Point> = line_points(p0, p1).filter(|p| clip.contains(*p)).collect();
         assert_eq!(got, want, "{p0:?} {p1:?} {clip:?}");
@@ -255,26 +276,46 @@ fn clipped_huge_coordinates_match_the_closed_form() {
         assert_eq!(got, want, "{p0:?} {p1:?} {clip:?}");
         visible += got.len();
     }
-    assert!(visible > 50_000, "the test must exercise visible clipped pieces ({visible})");
+    assert!(
+        visible > 50_000,
+        "the test must exercise visible clipped pieces ({visible})"
+    );
 }
 
 #[test]
 fn clipped_cost_is_proportional_to_visible_points() {
     // Not a timing test: the iterator announces how many points it will walk.
     let clip = Rect::new(0, 0, 1024, 1024);
-    let it = line_points_clipped((-1_000_000_000, -999_999_000), (1_000_000_000, 1_000_001_000), clip);
+    let it = line_points_clipped(
+        (-1_000_000_000, -999_999_000),
+        (1_000_000_000, 1_000_001_000),
+        clip,
+    );
     assert!(it.remaining() <= 1024);
     let pts: Vec<Point> = it.collect();
     assert!(!pts.is_empty());
-    assert_eq!(pts, oracle_clipped(Point::new(-1_000_000_000, -999_999_000), Point::new(1_000_000_000, 1_000_001_000), clip));
+    assert_eq!(
+        pts,
+        oracle_clipped(
+            Point::new(-1_000_000_000, -999_999_000),
+            Point::new(1_000_000_000, 1_000_001_000),
+            clip
+        )
+    );
 }
 
 #[test]
 fn empty_and_degenerate_clips() {
     let p0 = Point::new(-10, -10);
     let p1 = Point::new(10, 10);
-    assert_eq!(line_points_clipped(p0, p1, Rect::new(0, 0, 0, 10)).count(), 0);
-    assert_eq!(line_points_clipped(p0, p1, Rect::new(5, 5, 3, 3)).count(), 0);
+    assert_eq!(
+        line_points_clipped(p0, p1, Rect::new(0, 0, 0, 10)).count(),
+        0
+    );
+    assert_eq!(
+        line_points_clipped(p0, p1, Rect::new(5, 5, 3, 3)).count(),
+        0
+    );
     assert_eq!(
         line_points_clipped(p0, p1, Rect::new(i32::MIN, i32::MIN, i32::MIN, i32::MAX)).count(),
         0
@@ -282,7 +323,10 @@ fn empty_and_degenerate_clips() {
     let full = Rect::new(i32::MIN, i32::MIN, i32::MAX, i32::MAX);
     assert_eq!(line_points_clipped(p0, p1, full).count(), 21);
     let one = Rect::new(3, 3, 4, 4);
-    assert_eq!(line_points_clipped(p0, p1, one).collect::<Vec<_>>(), [Point::new(3, 3)]);
+    assert_eq!(
+        line_points_clipped(p0, p1, one).collect::<Vec<_>>(),
+        [Point::new(3, 3)]
+    );
 }
 
 proptest! {
@@ -311,5 +355,30 @@ proptest! {
         let got: Vec<Point> = line_points_clipped((x0, y0), (x1, y1), clip).collect();
         let want: Vec<Point> = line_points((x0, y0), (x1, y1)).filter(|p| clip.contains(*p)).collect();
         prop_assert_eq!(got, want);
+    }
+}
+
+#[test]
+fn internal_iteration_matches_external() {
+    // `fold`/`for_each` run their own loop (used by Canvas::draw_line); it must agree with
+    // `next`.
+    let mut rng = Pcg64::seed_from_u64(11);
+    for _ in 0..5000 {
+        let p0 = Point::new(rng.gen_range(-500..500), rng.gen_range(-500..500));
+        let p1 = Point::new(rng.gen_range(-500..500), rng.gen_range(-500..500));
+        let clip = Rect::new(-200, -300, 250, 100);
+        let mut it = line_points_clipped(p0, p1, clip);
+        let mut ext = Vec::new();
+        // Take a few by `next`, then the rest by `for_each`.
+        for _ in 0..3 {
+            ext.extend(it.next());
+        }
+        it.for_each(|p| ext.push(p));
+        let mut want = Vec::new();
+        // A `for` loop drives `next`.
+        for p in line_points_clipped(p0, p1, clip) {
+            want.push(p);
+        }
+        assert_eq!(ext, want);
     }
 }

@@ -18,7 +18,11 @@ struct MockCanvas {
 
 impl MockCanvas {
     fn new(w: i32, h: i32) -> Self {
-        Self { w, h, px: vec![false; (w * h) as usize] }
+        Self {
+            w,
+            h,
+            px: vec![false; (w * h) as usize],
+        }
     }
 
     fn bounds(&self) -> Rect {
@@ -44,7 +48,13 @@ impl MockCanvas {
         (0..self.h)
             .map(|y| {
                 (0..self.w)
-                    .map(|x| if self.px[(y * self.w + x) as usize] { '#' } else { ' ' })
+                    .map(|x| {
+                        if self.px[(y * self.w + x) as usize] {
+                            '#'
+                        } else {
+                            ' '
+                        }
+                    })
                     .collect::<String>()
                     .trim_end()
                     .to_string()
@@ -81,12 +91,7 @@ fn a_steep_line() {
     d.draw(line_points((0, 0), (2, 6)));
     d.assert_pattern(&[
         "#", //
-        "#",
-        " #",
-        " #",
-        " #",
-        "  #",
-        "  #",
+        "#", " #", " #", " #", "  #", "  #",
     ]);
 }
 
@@ -115,8 +120,7 @@ fn small_circles_and_a_disk() {
     d.draw(circle_points((5, 1), 0));
     d.assert_pattern(&[
         " #", //
-        "# #  #",
-        " #",
+        "# #  #", " #",
     ]);
     let mut e = MockCanvas::new(7, 7);
     for s in disk_spans((3, 3), 3) {
@@ -124,12 +128,7 @@ fn small_circles_and_a_disk() {
     }
     e.assert_pattern(&[
         "  ###", //
-        " #####",
-        "#######",
-        "#######",
-        "#######",
-        " #####",
-        "  ###",
+        " #####", "#######", "#######", "#######", " #####", "  ###",
     ]);
 }
 
@@ -157,12 +156,16 @@ fn clipped_shapes_draw_each_visible_pixel_once() {
         let c = Point::new(rng.gen_range(-100..160), rng.gen_range(-100..160));
         d.draw(circle_points_clipped(c, rng.gen_range(0..200), clip));
         let mut e = MockCanvas::new(64, 48);
-        let p0 = Point::new(rng.gen_range(-1_000_000..1_000_000), rng.gen_range(-1_000..1_000));
-        let p1 = Point::new(rng.gen_range(-1_000_000..1_000_000), rng.gen_range(-1_000..1_000));
+        let p0 = Point::new(
+            rng.gen_range(-1_000_000..1_000_000),
+            rng.gen_range(-1_000..1_000),
+        );
+        let p1 = Point::new(
+            rng.gen_range(-1_000_000..1_000_000),
+            rng.gen_range(-1_000..1_000),
+        );
         e.draw(line_points_clipped(p0, p1, clip));
         let mut f = MockCanvas::new(200, 200);
-        f.draw(
-            ellipse_points((100, 100), rng.gen_range(0..100), rng.gen_range(0..100)).unwrap(),
-        );
+        f.draw(ellipse_points((100, 100), rng.gen_range(0..100), rng.gen_range(0..100)).unwrap());
     }
 }

@@ -367,7 +367,7 @@ impl Canvas {
     /// averaging premultiplied values with `filter`: the "render at k× and downsample"
     /// antialiasing.
     pub fn downsample(&self, k: u32, filter: DownsampleFilter) -> Result<Canvas, RasterError> {
-        if k == 0 || self.width % k != 0 || self.height % k != 0 {
+        if k == 0 || self.width / k * k != self.width || self.height / k * k != self.height {
             return Err(RasterError::OutOfRange(format!(
                 "downsampling factor {k} does not divide {}x{}",
                 self.width, self.height
@@ -377,7 +377,7 @@ impl Canvas {
         let mut out = Canvas::new(ow, oh)?;
         match filter {
             DownsampleFilter::Box => {
-                let n = (k * k) as u32;
+                let n = k * k;
                 let w = self.width as usize;
                 let mut acc = vec![0u32; ow as usize * 4];
                 for oy in 0..oh as usize {
@@ -408,8 +408,8 @@ impl Canvas {
                         let mut a = [0f32; 4];
                         for &(sx, wt) in taps {
                             let i = (y * w + sx) * 4;
-                            for c in 0..4 {
-                                a[c] += wt * self.data[i + c] as f32;
+                            for (ac, &d) in a.iter_mut().zip(&self.data[i..i + 4]) {
+                                *ac += wt * d as f32;
                             }
                         }
                         tmp[(y * ow as usize + ox) * 4..][..4].copy_from_slice(&a);
@@ -420,16 +420,16 @@ impl Canvas {
                         let mut a = [0f32; 4];
                         for &(sy, wt) in taps {
                             let i = (sy * ow as usize + ox) * 4;
-                            for c in 0..4 {
-                                a[c] += wt * tmp[i + c];
+                            for (ac, &t) in a.iter_mut().zip(&tmp[i..i + 4]) {
+                                *ac += wt * t;
                             }
                         }
                         let o = (oy * ow as usize + ox) * 4;
                         let al = (a[3] + 0.5).clamp(0.0, 255.0) as u8;
                         out.data[o + 3] = al;
-                        for c in 0..3 {
+                        for (d, &ac) in out.data[o..o + 3].iter_mut().zip(&a[..3]) {
                             // Keep the premultiplied invariant channel <= alpha.
-                            out.data[o + c] = ((a[c] + 0.5).clamp(0.0, 255.0) as u8).min(al);
+                            *d = ((ac + 0.5).clamp(0.0, 255.0) as u8).min(al);
                         }
                     }
                 }
@@ -604,7 +604,8 @@ fn fill_opaque(span: &mut [u8], src: [u8; 4]) {
 /// Blends with fractional coverage in the given space. `src` is `premultiply(color)`.
 #[inline]
 fn blend_cov(dst: &mut [u8], color: Rgba8, src: [u8; 4], cov: f32, space: BlendSpace) {
-    if !(cov > 0.0) {
+    // Also rejects NaN.
+    if cov.is_nan() || cov <= 0.0 {
         return;
     }
     if cov >= 1.0 && src[3] == 255 {

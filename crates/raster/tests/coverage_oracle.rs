@@ -50,8 +50,8 @@ fn simple_polygons_match_sutherland_hodgman() {
             c.reverse();
         }
         for rule in [FillRule::NonZero, FillRule::EvenOdd] {
-            let got = polygon_coverage(&[c.clone()], rule, clip).unwrap();
-            let want = sh_coverage(&[c.clone()], clip);
+            let got = polygon_coverage(std::slice::from_ref(&c), rule, clip).unwrap();
+            let want = sh_coverage(std::slice::from_ref(&c), clip);
             let (e, i) = max_err(&got, &want);
             assert!(e <= TOL, "{rule:?} err {e} at {i}: {c:?}");
         }
@@ -96,7 +96,7 @@ fn overlap_winding_two_is_counted_once() {
     // (min(2a,1)) wrong on partially covered pixels; exact area is a.
     let sq = vec![[0.25, 0.25], [4.5, 0.25], [4.5, 3.75], [0.25, 3.75]];
     let clip = Rect::new(0, 0, 6, 5);
-    let one = polygon_coverage(&[sq.clone()], FillRule::NonZero, clip).unwrap();
+    let one = polygon_coverage(std::slice::from_ref(&sq), FillRule::NonZero, clip).unwrap();
     let two = polygon_coverage(&[sq.clone(), sq.clone()], FillRule::NonZero, clip).unwrap();
     assert_eq!(one, two);
     assert!((one[0] - 0.0625).abs() < 1e-6, "{}", one[0]);
@@ -152,8 +152,8 @@ fn huge_coordinates_and_clip_offsets() {
             .collect();
         let clip = Rect::new(-3, -2, 7, 6);
         for rule in [FillRule::NonZero, FillRule::EvenOdd] {
-            let got = polygon_coverage(&[c.clone()], rule, clip).unwrap();
-            let want = slab_coverage(&[c.clone()], rule, clip);
+            let got = polygon_coverage(std::slice::from_ref(&c), rule, clip).unwrap();
+            let want = slab_coverage(std::slice::from_ref(&c), rule, clip);
             let (e, _) = max_err(&got, &want);
             // f64 crossing positions at 1e9 carry ~1e-7 px error.
             assert!(e <= TOL, "{rule:?} err {e}: {c:?}");

@@ -49,8 +49,8 @@ fn tiny_skia_aa_error_vs_exact_area() {
                 .map(|_| [grid(&mut rng), grid(&mut rng)])
                 .collect();
             for rule in [FillRule::NonZero, FillRule::EvenOdd] {
-                let exact = polygon_coverage(&[poly.clone()], rule, clip).unwrap();
-                let oracle = fill_oracle::slab_coverage(&[poly.clone()], rule, clip);
+                let exact = polygon_coverage(std::slice::from_ref(&poly), rule, clip).unwrap();
+                let oracle = fill_oracle::slab_coverage(std::slice::from_ref(&poly), rule, clip);
                 let skia = tiny_skia_alpha(&poly, rule);
                 for i in 0..exact.len() {
                     let e = exact[i] as f64 * 255.0;

@@ -72,7 +72,7 @@ fn vertices_on_centres_and_edges_through_centres() {
             .map(|_| [rng.gen_range(-1..13) as f64, rng.gen_range(-1..13) as f64])
             .collect();
         for rule in RULES {
-            check(&[c.clone()], rule, clip);
+            check(std::slice::from_ref(&c), rule, clip);
         }
     }
 }
@@ -88,7 +88,7 @@ fn clip_offsets_and_small_clips() {
         let y0 = rng.gen_range(-22..20);
         let clip = Rect::new(x0, y0, x0 + rng.gen_range(0..8), y0 + rng.gen_range(0..8));
         for rule in RULES {
-            check(&[c.clone()], rule, clip);
+            check(std::slice::from_ref(&c), rule, clip);
         }
     }
 }
@@ -115,7 +115,7 @@ fn huge_coordinates_match_oracle_on_small_clip() {
             })
             .collect();
         for rule in RULES {
-            check(&[c.clone()], rule, Rect::new(-4, -4, 12, 12));
+            check(std::slice::from_ref(&c), rule, Rect::new(-4, -4, 12, 12));
         }
     }
     // A huge triangle covers the whole clip, cheaply.
@@ -158,7 +158,9 @@ fn bad_and_degenerate_input() {
     ] {
         for rule in RULES {
             assert!(
-                polygon_spans(&[c.clone()], rule, clip).unwrap().is_empty(),
+                polygon_spans(std::slice::from_ref(&c), rule, clip)
+                    .unwrap()
+                    .is_empty(),
                 "{c:?}"
             );
         }

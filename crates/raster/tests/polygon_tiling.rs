@@ -72,7 +72,7 @@ fn check_exactly_once(tiles: &[Vec<[f64; 2]>], clip: Rect, rule: FillRule) {
     let w = clip.width() as usize;
     let mut count = vec![0u32; w * clip.height() as usize];
     for t in tiles {
-        for s in polygon_spans(&[t.clone()], rule, clip).unwrap() {
+        for s in polygon_spans(std::slice::from_ref(t), rule, clip).unwrap() {
             for x in s.x0..s.x1 {
                 count[(s.y - clip.y0) as usize * w + (x - clip.x0) as usize] += 1;
             }
@@ -132,7 +132,7 @@ fn fans_fill_each_pixel_once() {
         for t in &fan {
             for (s, v) in sum
                 .iter_mut()
-                .zip(polygon_coverage(&[t.clone()], FillRule::NonZero, clip).unwrap())
+                .zip(polygon_coverage(std::slice::from_ref(t), FillRule::NonZero, clip).unwrap())
             {
                 *s += v as f64;
             }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """scanray vs Embree (through embreex) on the same rays, in one run.
 
-    python3 bench/vs_embree.py [--quick]
+    python3 bench/vs_embree.py [--quick]        (SCANRAY_BIN=path skips the cargo build)
 
 Installs numpy, trimesh and embreex with pip when missing, builds `scanray` in release
 mode, and for each mesh (Stanford bunny, armadillo; skipped with a message when the file
@@ -59,6 +59,8 @@ ALL_CPUS = sorted(os.sched_getaffinity(0))
 
 
 def build_scanray():
+    if os.environ.get("SCANRAY_BIN"):  # a prebuilt release binary
+        return os.environ["SCANRAY_BIN"]
     target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
     subprocess.check_call(["cargo", "build", "--release", "-q", "-p", "scanray"], cwd=ROOT)
     return os.path.join(target, "release", "scanray")

@@ -48,10 +48,14 @@ pub fn isqrt_u128(n: u128) -> u128 {
     }
     let mut s = (n as f64).sqrt() as u128;
     // The estimate is within a few units of the truth for n < 2^128; fix it exactly.
-    while s.checked_mul(s).map_or(true, |sq| sq > n) {
+    let square_above = |s: u128| match s.checked_mul(s) {
+        Some(sq) => sq > n,
+        None => true,
+    };
+    while square_above(s) {
         s -= 1;
     }
-    while (s + 1).checked_mul(s + 1).map_or(false, |sq| sq <= n) {
+    while !square_above(s + 1) {
         s += 1;
     }
     s
@@ -60,7 +64,8 @@ pub fn isqrt_u128(n: u128) -> u128 {
 /// `y(x) = ⌊(1 + isqrt(4r² − 4x²))/2⌋` for `0 <= x <= r`: the pixel row of column `x`.
 fn arc_y(r: i64, x: i64) -> i64 {
     let n = 4 * (r as i128 * r as i128 - x as i128 * x as i128);
-    ((1 + isqrt_u128(n as u128)) / 2) as i64
+    // ⌊(1 + s)/2⌋ = ⌈s/2⌉.
+    isqrt_u128(n as u128).div_ceil(2) as i64
 }
 
 /// The largest `a` in `0..=r` with `y(a) >= b_min`, or −1 when there is none.

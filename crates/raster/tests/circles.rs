@@ -2,6 +2,9 @@
 //! `y(x) = ⌊(1 + isqrt(4r² − 4x²))/2⌋` on the octant `0 <= x <= y`, with an integer square
 //! root written here independently (bisection).
 
+// The oracle keeps the closed form literally, ⌊(1 + isqrt(…))/2⌋.
+#![allow(clippy::manual_div_ceil)]
+
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;

@@ -2,6 +2,9 @@
 //! `scanray_raster::ellipse`): column-nearest rows in region 1, row-nearest columns in region
 //! 2, both from an independent bisection square root, walked with the documented clamps.
 
+// The oracle keeps the closed form literally, ⌊(1 + isqrt(…))/2⌋.
+#![allow(clippy::manual_div_ceil)]
+
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use scanray_raster::{circle_points, ellipse_points, Point};

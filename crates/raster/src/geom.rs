@@ -52,8 +52,16 @@ impl Rect {
 
     /// The rect `[0, width) × [0, height)` of a canvas. Sizes above `i32::MAX` saturate.
     pub const fn from_size(width: u32, height: u32) -> Self {
-        let w = if width > i32::MAX as u32 { i32::MAX } else { width as i32 };
-        let h = if height > i32::MAX as u32 { i32::MAX } else { height as i32 };
+        let w = if width > i32::MAX as u32 {
+            i32::MAX
+        } else {
+            width as i32
+        };
+        let h = if height > i32::MAX as u32 {
+            i32::MAX
+        } else {
+            height as i32
+        };
         Self::new(0, 0, w, h)
     }
 

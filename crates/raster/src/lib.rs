@@ -23,6 +23,7 @@
 //! - [`draw`]: `Canvas::draw_line`, `draw_circle`, `fill_disk`, `draw_ellipse`.
 #![forbid(unsafe_code)]
 
+pub mod aa;
 pub mod canvas;
 pub mod circle;
 pub mod draw;
@@ -31,12 +32,12 @@ pub mod error;
 pub mod geom;
 pub mod line;
 pub mod path;
-pub mod span;
 pub mod polygon;
-pub mod aa;
+pub mod span;
 
-pub use canvas::{Canvas, Rgba8};
+pub use aa::{disk_coverage, ellipse_coverage, ring_coverage, wu_line};
 pub use canvas::{render_downsampled, BlendSpace, DownsampleFilter, PolygonPainter};
+pub use canvas::{Canvas, Rgba8};
 pub use circle::{
     circle_points, circle_points_clipped, disk_spans, disk_spans_clipped, CirclePoints,
     CirclePointsClipped, DiskSpans,
@@ -45,11 +46,10 @@ pub use ellipse::{ellipse_points, EllipsePoints};
 pub use error::RasterError;
 pub use geom::{Point, Rect};
 pub use line::{line_points, line_points_clipped, LinePoints};
-pub use span::Span;
-pub use aa::{disk_coverage, ellipse_coverage, ring_coverage, wu_line};
-pub use polygon::{
-    polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias, FillRule,
-};
 pub use path::dash::Dash;
 pub use path::stroke::{LineCap, LineJoin, Stroke};
 pub use path::{Affine, Path, Polyline, Segment};
+pub use polygon::{
+    polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias, FillRule,
+};
+pub use span::Span;

@@ -135,8 +135,8 @@ fn obj_matches_ply_and_maps_mtl() {
     // k_d = max(Kd), C = Kd / k_d, k_s = max(Ks), n = Ns, k_a = max(Ka); Kd = k_d·C.
     let kd = [0.2f32, 0.8, 0.4].map(f64::from);
     assert_eq!(mat.diffuse, kd[1]);
-    for i in 0..3 {
-        assert!((mat.color[i] * mat.diffuse - kd[i]).abs() < 1e-15);
+    for (c, k) in mat.color.iter().zip(kd) {
+        assert!((c * mat.diffuse - k).abs() < 1e-15);
     }
     assert_eq!(mat.specular, f64::from(0.5f32));
     assert_eq!(mat.shininess, 77.0);

@@ -14,14 +14,14 @@ use std::path::PathBuf;
 #[derive(Debug, clap::Args)]
 pub struct RasterDemoArgs {
     /// Output image (.png or .ppm).
-    #[arg(short, long, default_value = "scanray-demo.png")]
+    #[arg(short, long, default_value = "scanray-raster-demo.png")]
     pub output: PathBuf,
 }
 
 impl Default for RasterDemoArgs {
     fn default() -> Self {
         Self {
-            output: PathBuf::from("scanray-demo.png"),
+            output: PathBuf::from("scanray-raster-demo.png"),
         }
     }
 }

@@ -109,18 +109,18 @@ fn mesh_scenes_match_their_goldens() {
 fn mesh_scene_errors_are_located() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mesh_scene_errors");
     std::fs::create_dir_all(&dir).unwrap();
-    let base = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n\n[materials.m]\ncolor = [1, 1, 1]\n\n[[objects]]\ntype = \"mesh\"\n";
+    let base = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n\n[image]\nwidth = 8\nheight = 8\n\n[materials.m]\ncolor = [1, 1, 1]\n\n[[objects]]\ntype = \"mesh\"\n";
     let cases = [
-        ("file = \"missing.ply\"\n", ":12:8:", "missing.ply"),
-        ("file = \"bad.obj\"\n", ":12:8:", "bad.obj:4:"),
+        ("file = \"missing.ply\"\n", ":16:8:", "missing.ply"),
+        ("file = \"bad.obj\"\n", ":16:8:", "bad.obj:4:"),
         (
             "file = \"ok.obj\"\ntransform = { scale = 0 }\n",
-            ":13:",
+            ":17:",
             "scale",
         ),
         (
             "file = \"ok.obj\"\nmaterial = \"nope\"\n",
-            ":13:",
+            ":17:",
             "not defined",
         ),
     ];

@@ -256,24 +256,24 @@ fn stanford_bunny_res4_loads() {
 
 #[test]
 fn shared_stanford_models_load_when_present() {
-    for (path, nv, nt) in [
-        (
-            "/work/shared/data/meshes/armadillo/Armadillo.ply",
-            172_974,
-            345_944,
-        ),
-        (
-            "/work/shared/data/meshes/stanford-bunny/bun_zipper.ply",
-            35_947,
-            69_451,
-        ),
+    // The shared data folder sits beside the repository (../shared from its root).
+    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/meshes");
+    for (rel, nv, nt) in [
+        ("armadillo/Armadillo.ply", 172_974, 345_944),
+        ("stanford-bunny/bun_zipper.ply", 35_947, 69_451),
     ] {
-        if !Path::new(path).exists() {
-            eprintln!("skipping {path}: not present");
+        let path = &shared.join(rel);
+        if !path.exists() {
+            eprintln!("skipping {}: not present", path.display());
             continue;
         }
         let m = load(path).unwrap();
-        assert_eq!((m.positions.len(), m.indices.len()), (nv, nt), "{path}");
+        assert_eq!(
+            (m.positions.len(), m.indices.len()),
+            (nv, nt),
+            "{}",
+            path.display()
+        );
     }
 }
 

@@ -11,7 +11,8 @@ use super::bvh4::{TravRay, SLAB_SCALE, STACK};
 use super::triangle::{intersect_triangle, RayPre};
 use super::{Hit32, Ray32};
 
-const LEAF_FLAG: u32 = 1 << 31;
+/// Marks a leaf in [`BinNode::meta`]; the low bits hold its primitive count.
+pub(crate) const LEAF_FLAG: u32 = 1 << 31;
 
 /// A flattened binary node (32 bytes).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,6 +26,32 @@ pub struct BinNode {
     pub offset: u32,
     /// Inner: split axis. Leaf: `LEAF_FLAG | count`.
     pub meta: u32,
+}
+
+/// Appends `node`'s subtree to `nodes` in depth-first order, left child right after its
+/// parent, and returns the index of `node`. Shared by the triangle and the shape BVHs.
+pub(crate) fn flatten(node: &BuildNode, nodes: &mut Vec<BinNode>) -> usize {
+    let bb: Box3 = node.bounds();
+    let idx = nodes.len();
+    nodes.push(BinNode {
+        min: bb.min.to_array(),
+        max: bb.max.to_array(),
+        offset: 0,
+        meta: 0,
+    });
+    match node {
+        BuildNode::Leaf { start, count, .. } => {
+            nodes[idx].offset = *start;
+            nodes[idx].meta = LEAF_FLAG | *count;
+        }
+        BuildNode::Inner { axis, children, .. } => {
+            flatten(&children[0], nodes);
+            let right = flatten(&children[1], nodes);
+            nodes[idx].offset = right as u32;
+            nodes[idx].meta = u32::from(*axis);
+        }
+    }
+    idx
 }
 
 /// The binary BVH over triangles stored in leaf order.
@@ -51,32 +78,8 @@ impl BinaryBvh {
             b.tris.push(t);
             b.prims.push(p);
         }
-        b.flatten_rec(root);
+        flatten(root, &mut b.nodes);
         b
-    }
-
-    fn flatten_rec(&mut self, node: &BuildNode) -> usize {
-        let bb: Box3 = node.bounds();
-        let idx = self.nodes.len();
-        self.nodes.push(BinNode {
-            min: bb.min.to_array(),
-            max: bb.max.to_array(),
-            offset: 0,
-            meta: 0,
-        });
-        match node {
-            BuildNode::Leaf { start, count, .. } => {
-                self.nodes[idx].offset = *start;
-                self.nodes[idx].meta = LEAF_FLAG | *count;
-            }
-            BuildNode::Inner { axis, children, .. } => {
-                self.flatten_rec(&children[0]);
-                let right = self.flatten_rec(&children[1]);
-                self.nodes[idx].offset = right as u32;
-                self.nodes[idx].meta = u32::from(*axis);
-            }
-        }
-        idx
     }
 
     #[inline(always)]

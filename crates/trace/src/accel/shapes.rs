@@ -10,26 +10,15 @@
 //! The visitor decides hits and returns the current search limit, so the caller can keep
 //! its own tie rule (the scene intersector: least `t`, then lowest object index).
 
-use super::build::{build, Box3, BuildNode, BuildParams, PrimRef};
+use super::binary::{flatten, BinNode, LEAF_FLAG};
+use super::build::{build, Box3, BuildParams, PrimRef};
 use crate::{Aabb, Ray};
 use glam::Vec3A;
-
-const LEAF_FLAG: u32 = 1 << 31;
-
-#[derive(Debug, Clone, Copy)]
-struct Node {
-    min: [f32; 3],
-    max: [f32; 3],
-    /// Inner: right child. Leaf: first item.
-    offset: u32,
-    /// Inner: axis. Leaf: LEAF_FLAG | count.
-    meta: u32,
-}
 
 /// The BVH over bounded shapes; items are indices into the slice of bounds it was built on.
 #[derive(Debug, Clone, Default)]
 pub struct ShapeBvh {
-    nodes: Vec<Node>,
+    nodes: Vec<BinNode>,
     items: Vec<u32>,
 }
 
@@ -99,7 +88,7 @@ impl ShapeBvh {
             items: tree.order.clone(),
         };
         if let Some(root) = &tree.root {
-            bvh.flatten(root);
+            flatten(root, &mut bvh.nodes);
         }
         bvh
     }
@@ -114,33 +103,9 @@ impl ShapeBvh {
         self.items.is_empty()
     }
 
-    fn flatten(&mut self, node: &BuildNode) -> usize {
-        let b = node.bounds();
-        let idx = self.nodes.len();
-        self.nodes.push(Node {
-            min: b.min.to_array(),
-            max: b.max.to_array(),
-            offset: 0,
-            meta: 0,
-        });
-        match node {
-            BuildNode::Leaf { start, count, .. } => {
-                self.nodes[idx].offset = *start;
-                self.nodes[idx].meta = LEAF_FLAG | *count;
-            }
-            BuildNode::Inner { axis, children, .. } => {
-                self.flatten(&children[0]);
-                let right = self.flatten(&children[1]);
-                self.nodes[idx].offset = right as u32;
-                self.nodes[idx].meta = u32::from(*axis);
-            }
-        }
-        idx
-    }
-
     /// Entry distance of the ray into node `n` within `[t_min, t_max]`, or `None`.
     #[inline]
-    fn slab(n: &Node, o: [f64; 3], inv: [f64; 3], t_min: f64, t_max: f64) -> Option<f64> {
+    fn slab(n: &BinNode, o: [f64; 3], inv: [f64; 3], t_min: f64, t_max: f64) -> Option<f64> {
         let (mut lo, mut hi) = (t_min, t_max);
         for k in 0..3 {
             let t0 = (f64::from(n.min[k]) - o[k]) * inv[k];

@@ -20,7 +20,7 @@
 //! k× resolution, then reduce with a box filter (the mean of each k×k block) or a tent
 //! filter (separable, radius k high-resolution pixels), in premultiplied space.
 
-use crate::polygon::{Antialias, CoverageRasterizer, FillRule, ScanlineFiller};
+use crate::polygon::{Antialias, CoverageRasterizer, CoverageRun, FillRule, ScanlineFiller};
 use crate::{Point, RasterError, Rect, Span};
 use std::io::Write;
 use std::sync::OnceLock;
@@ -323,6 +323,57 @@ impl Canvas {
         }
     }
 
+    /// Blends `color` with one coverage `cov` over the half-open run `x0 <= x < x1` of row
+    /// `y`, clipped to the canvas: the same result as [`Canvas::fill_coverage_row`] with
+    /// that value repeated, in one tight loop (a store of the colour when the quantized
+    /// coverage is full and the colour opaque, nothing when it is 0).
+    pub fn fill_coverage_span(
+        &mut self,
+        y: i32,
+        x0: i32,
+        x1: i32,
+        cov: f32,
+        color: Rgba8,
+        space: BlendSpace,
+    ) {
+        if y < 0 || y as u32 >= self.height || cov.is_nan() || cov <= 0.0 {
+            return;
+        }
+        let a = x0.max(0) as usize;
+        let b = (x1 as i64).min(self.width as i64);
+        if (a as i64) >= b {
+            return;
+        }
+        let row = y as usize * self.width as usize * 4;
+        let px = &mut self.data[row + a * 4..row + b as usize * 4];
+        let src = premultiply(color);
+        match space {
+            BlendSpace::Srgb => {
+                // As `blend_cov`: full coverage of an opaque colour stores it; otherwise
+                // the coverage is quantized to 8 bits once for the whole run.
+                let c = if cov >= 1.0 {
+                    255
+                } else {
+                    (cov * 255.0 + 0.5) as u8
+                };
+                if c == 255 && src[3] == 255 {
+                    fill_opaque(px, src);
+                } else if c > 0 {
+                    blend_run(px, src, c);
+                }
+            }
+            BlendSpace::Linear => {
+                if cov >= 1.0 && src[3] == 255 {
+                    fill_opaque(px, src);
+                } else {
+                    for d in px.chunks_exact_mut(4) {
+                        blend_cov(d, color, src, cov, space);
+                    }
+                }
+            }
+        }
+    }
+
     /// Blends `color` through a coverage mask laid out row-major over `clip` (as returned
     /// by [`crate::polygon_coverage`]). Errors when the mask length is not the clip's area.
     pub fn fill_coverage(
@@ -551,8 +602,13 @@ impl PolygonPainter {
             }),
             Antialias::Exact => self
                 .coverage
-                .for_each_row(contours, rule, clip, |y, x, cov| {
-                    canvas.fill_coverage_row(y, x, cov, color, space)
+                .for_each_run(contours, rule, clip, |run| match run {
+                    CoverageRun::Cells { y, x, cov } => {
+                        canvas.fill_coverage_row(y, x, cov, color, space)
+                    }
+                    CoverageRun::Span { y, x0, x1, cov } => {
+                        canvas.fill_coverage_span(y, x0, x1, cov, color, space)
+                    }
                 }),
             Antialias::Supersample(n) => {
                 self.supersample = crate::polygon::polygon_supersample(contours, rule, clip, n)?;
@@ -636,6 +692,24 @@ fn blend_cov(dst: &mut [u8], color: Rgba8, src: [u8; 4], cov: f32, space: BlendS
             }
             out[3] = a8;
             dst.copy_from_slice(&out);
+        }
+    }
+}
+
+/// Source-over of premultiplied `src` at 8-bit coverage `cov` onto every pixel of `px`:
+/// [`blend_px`] with the scaled source and its inverse alpha formed once.
+#[inline]
+fn blend_run(px: &mut [u8], src: [u8; 4], cov: u8) {
+    let s = [
+        mul_div255(src[0], cov),
+        mul_div255(src[1], cov),
+        mul_div255(src[2], cov),
+        mul_div255(src[3], cov),
+    ];
+    let inv = 255 - s[3];
+    for d in px.chunks_exact_mut(4) {
+        for k in 0..4 {
+            d[k] = s[k] + mul_div255(d[k], inv);
         }
     }
 }

@@ -50,6 +50,7 @@ pub use path::dash::Dash;
 pub use path::stroke::{LineCap, LineJoin, Stroke};
 pub use path::{Affine, Path, Polyline, Segment};
 pub use polygon::{
-    polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias, FillRule,
+    polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias, CoverageRun,
+    FillRule,
 };
 pub use span::Span;

@@ -73,6 +73,12 @@ impl ActiveEdgeList {
     pub fn sort(&mut self) {
         let e = &mut self.edges;
         for i in 1..e.len() {
+            // The common case, already in order, compares one field and copies nothing:
+            // copying the whole edge here right after `retire_and_step` wrote it field by
+            // field stalls on store forwarding (measured: 60 % of an aliased rect fill).
+            if e[i - 1].q <= e[i].q {
+                continue;
+            }
             let cur = e[i];
             let mut j = i;
             while j > 0 && e[j - 1].q > cur.q {

@@ -50,6 +50,8 @@ pub(crate) struct FloatEdge {
     y0: f64,
     x1: f64,
     y1: f64,
+    /// `(x1 − x0) / (y1 − y0)`, formed once per edge.
+    dxdy: f64,
     winding: i32,
     last_row: i64,
 }
@@ -62,7 +64,7 @@ impl FloatEdge {
         } else if y >= self.y1 {
             self.x1
         } else {
-            self.x0 + (y - self.y0) * (self.x1 - self.x0) / (self.y1 - self.y0)
+            self.x0 + (y - self.y0) * self.dxdy
         }
     }
 }
@@ -73,6 +75,58 @@ struct BandEdge {
     xa: f64,
     xb: f64,
     winding: i32,
+}
+
+/// One piece of a coverage row, as streamed by [`CoverageRasterizer::for_each_run`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CoverageRun<'a> {
+    /// Pixels `(x + i, y)` have coverage `cov[i]` (cells crossed by a boundary; values may
+    /// be 0).
+    Cells {
+        /// The row.
+        y: i32,
+        /// The first pixel's column.
+        x: i32,
+        /// One coverage per pixel, in [0, 1].
+        cov: &'a [f32],
+    },
+    /// Pixels `x0 <= x < x1` of row `y` all have coverage `cov`, in (0, 1] (between
+    /// boundaries: `cov` is 1 in a fully covered interior).
+    Span {
+        /// The row.
+        y: i32,
+        /// First column.
+        x0: i32,
+        /// One past the last column.
+        x1: i32,
+        /// The coverage of every pixel of the run.
+        cov: f32,
+    },
+}
+
+/// The accumulation row of one pixel row: signed-area cells, the cell ranges written since
+/// the row began, and a per-pixel scratch row. Invariant: between rows every cell is 0.
+#[derive(Debug, Default, Clone)]
+struct RowAcc {
+    /// `w + 2` cells (a boundary at x = W writes cells W and W+1).
+    acc: Vec<f64>,
+    /// Half-open cell ranges written this row, unsorted, possibly overlapping.
+    touched: Vec<(u32, u32)>,
+    /// Per-pixel coverages of the current row.
+    row: Vec<f32>,
+}
+
+/// A prefix sum as a coverage: clamped to [0, 1], with `f64` noise within 1e−9 of 0 or 1
+/// snapped to it (so that empty gaps are skipped and interiors are solid).
+#[inline]
+fn to_cov(sum: f64) -> f32 {
+    if sum <= 1e-9 {
+        0.0
+    } else if sum >= 1.0 - 1e-9 {
+        1.0
+    } else {
+        sum as f32
+    }
 }
 
 /// A reusable exact-area rasterizer: holds the edge table, active list, band scratch and
@@ -86,10 +140,7 @@ pub struct CoverageRasterizer {
     band: Vec<BandEdge>,
     sub: Vec<BandEdge>,
     cuts: Vec<f64>,
-    acc: Vec<f64>,
-    row: Vec<f32>,
-    lo: usize,
-    hi: usize,
+    cells: RowAcc,
 }
 
 impl CoverageRasterizer {
@@ -98,15 +149,55 @@ impl CoverageRasterizer {
         Self::default()
     }
 
+    /// Streams the coverage of the polygon over `clip` as runs, row by row in increasing
+    /// y and left to right within a row: [`CoverageRun::Cells`] for the pixels that
+    /// boundaries cross, [`CoverageRun::Span`] for each stretch of constant non-zero
+    /// coverage between them (a fully covered interior is one `Span` with coverage 1).
+    /// Pixels not mentioned have coverage 0. The values are bit-identical to
+    /// [`CoverageRasterizer::for_each_row`]'s.
+    ///
+    /// This is the scan-line form of the AGG / font-rs accumulation: cells are summed only
+    /// where boundaries wrote them; between two written cell ranges the prefix sum is
+    /// constant, so the work per row is proportional to the boundary cells, not the width.
+    pub fn for_each_run(
+        &mut self,
+        contours: &[Vec<[f64; 2]>],
+        rule: FillRule,
+        clip: Rect,
+        mut f: impl FnMut(CoverageRun<'_>),
+    ) -> Result<(), RasterError> {
+        let (x0, y0) = (clip.x0, clip.y0);
+        self.sweep(contours, rule, clip, |cells, j, w| {
+            cells.finish_runs(y0 + j as i32, x0, w, &mut f)
+        })
+    }
+
     /// Calls `f(y, x_start, coverage)` for each row of `clip` that the polygon touches, in
     /// increasing y; `coverage[i]` is the coverage of pixel `(x_start + i, y)`, and every
-    /// pixel of the row outside that slice has coverage 0.
+    /// pixel of the row outside that slice has coverage 0. (The dense form: the slice
+    /// spans every pixel from the first boundary cell to the last covered pixel.)
     pub fn for_each_row(
         &mut self,
         contours: &[Vec<[f64; 2]>],
         rule: FillRule,
         clip: Rect,
         mut f: impl FnMut(i32, i32, &[f32]),
+    ) -> Result<(), RasterError> {
+        let (x0, y0) = (clip.x0, clip.y0);
+        self.sweep(contours, rule, clip, |cells, j, w| {
+            cells.finish_dense(y0 + j as i32, x0, w, &mut f)
+        })
+    }
+
+    /// The sweep shared by the streaming forms: snaps, builds the edge table, and for each
+    /// clip-relative row `j` the polygon touches accumulates the row's cells and calls
+    /// `finish(cells, j, w)`, which must return every cell to 0.
+    fn sweep(
+        &mut self,
+        contours: &[Vec<[f64; 2]>],
+        rule: FillRule,
+        clip: Rect,
+        mut finish: impl FnMut(&mut RowAcc, i64, usize),
     ) -> Result<(), RasterError> {
         snap_contours(contours, &mut self.snapped)?;
         if clip.is_empty() {
@@ -161,15 +252,22 @@ impl CoverageRasterizer {
                     y0,
                     x1,
                     y1,
+                    dxdy: (x1 - x0) / (y1 - y0),
                     winding: e.winding,
                     last_row: b,
                 },
             );
         });
-        self.acc.clear();
-        self.acc.resize(w + 2, 0.0);
-        self.row.clear();
-        self.row.resize(w, 0.0);
+        // The cells are all 0 between calls (every row returns them to 0), so only a
+        // change of width needs a reset.
+        if self.cells.acc.len() != w + 2 {
+            self.cells.acc.clear();
+            self.cells.acc.resize(w + 2, 0.0);
+        }
+        if self.cells.row.len() < w {
+            self.cells.row.resize(w, 0.0);
+        }
+        self.cells.touched.clear();
         self.active.clear();
         for j in r0..r1 {
             let rel = (j - r0) as usize;
@@ -180,35 +278,14 @@ impl CoverageRasterizer {
                 it = self.table.next[i];
             }
             if !self.active.is_empty() {
-                self.lo = usize::MAX;
-                self.hi = 0;
                 self.row_strip(j as f64, rule, wf);
-                if self.lo <= self.hi {
-                    let lo = self.lo.min(w);
-                    let hi = (self.hi + 1).min(w);
-                    let mut sum = 0.0f64;
-                    for i in lo..hi {
-                        sum += self.acc[i];
-                        self.row[i] = sum.clamp(0.0, 1.0) as f32;
-                    }
-                    // Past the last touched cell the coverage is constant; it is non-zero
-                    // where edges right of the clip were dropped.
-                    let mut hi = hi;
-                    if sum > 1e-9 && hi < w {
-                        let v = sum.clamp(0.0, 1.0) as f32;
-                        self.row[hi..w].fill(v);
-                        hi = w;
-                    }
-                    for a in &mut self.acc[self.lo..(self.hi + 2).min(w + 2)] {
-                        *a = 0.0;
-                    }
-                    if lo < hi {
-                        f(clip.y0 + j as i32, clip.x0 + lo as i32, &self.row[lo..hi]);
-                    }
+                if !self.cells.touched.is_empty() {
+                    finish(&mut self.cells, j, w);
                 }
                 self.active.retain(|e| e.last_row > j);
             }
         }
+        debug_assert!(self.cells.acc.iter().all(|&a| a == 0.0));
         Ok(())
     }
 
@@ -230,9 +307,15 @@ impl CoverageRasterizer {
         out.resize(n as usize, 0.0);
         let w = clip.width() as usize;
         let (cx0, cy0) = (clip.x0, clip.y0);
-        self.for_each_row(contours, rule, clip, |y, x, cov| {
-            let o = (y - cy0) as usize * w + (x - cx0) as usize;
-            out[o..o + cov.len()].copy_from_slice(cov);
+        self.for_each_run(contours, rule, clip, |run| match run {
+            CoverageRun::Cells { y, x, cov } => {
+                let o = (y - cy0) as usize * w + (x - cx0) as usize;
+                out[o..o + cov.len()].copy_from_slice(cov);
+            }
+            CoverageRun::Span { y, x0, x1, cov } => {
+                let o = (y - cy0) as usize * w;
+                out[o + (x0 - cx0) as usize..o + (x1 - cx0) as usize].fill(cov);
+            }
         })
     }
 
@@ -332,12 +415,14 @@ impl CoverageRasterizer {
             let now = rule.is_inside(wind);
             if now != inside {
                 let w = if now { 1.0 } else { -1.0 };
-                self.add_clipped(e.xa, ya, e.xb, yb, w, wf);
+                self.cells.add_clipped(e.xa, ya, e.xb, yb, w, wf);
                 inside = now;
             }
         }
     }
+}
 
+impl RowAcc {
     /// Splits a boundary at x = 0 and x = W and accumulates the clamped pieces.
     fn add_clipped(&mut self, xa: f64, ya: f64, xb: f64, yb: f64, w: f64, wf: f64) {
         for bound in [0.0, wf] {
@@ -369,15 +454,13 @@ impl CoverageRasterizer {
             let xm = 0.5 * (xl + xr) - c0;
             acc[c] += d * (1.0 - xm);
             acc[c + 1] += d * xm;
-            self.lo = self.lo.min(c);
-            self.hi = self.hi.max(c + 1);
+            self.touched.push((c as u32, c as u32 + 2));
             return;
         }
         let inv = d / (xr - xl);
         let c1 = xr.ceil() as usize; // exclusive
         let mut c = c0 as usize;
-        self.lo = self.lo.min(c);
-        self.hi = self.hi.max(c1);
+        self.touched.push((c as u32, c1 as u32 + 1));
         while c < c1 {
             let cf = c as f64;
             let a = xl.max(cf);
@@ -387,6 +470,100 @@ impl CoverageRasterizer {
             acc[c] += dp * (1.0 - xm);
             acc[c + 1] += dp * xm;
             c += 1;
+        }
+    }
+
+    /// Ends a row as runs: sorts and merges the written cell ranges, sums only inside them
+    /// (returning them to 0), and emits the constant stretches between them as spans.
+    fn finish_runs(&mut self, y: i32, x0: i32, w: usize, f: &mut impl FnMut(CoverageRun<'_>)) {
+        let t = &mut self.touched;
+        if t.len() > 1 {
+            t.sort_unstable_by_key(|r| r.0);
+        }
+        let mut sum = 0.0f64;
+        // Every cell before `pos` has been summed.
+        let mut pos = 0usize;
+        let mut k = 0;
+        while k < t.len() {
+            let (a, mut b) = t[k];
+            k += 1;
+            while k < t.len() && t[k].0 <= b {
+                b = b.max(t[k].1);
+                k += 1;
+            }
+            let (a, b) = (a as usize, b as usize);
+            let ga = a.min(w);
+            if pos < ga {
+                let v = to_cov(sum);
+                if v > 0.0 {
+                    f(CoverageRun::Span {
+                        y,
+                        x0: x0 + pos as i32,
+                        x1: x0 + ga as i32,
+                        cov: v,
+                    });
+                }
+            }
+            let cb = b.min(w);
+            for i in a..cb {
+                sum += self.acc[i];
+                self.acc[i] = 0.0;
+                self.row[i] = to_cov(sum);
+            }
+            for i in cb.max(a)..b {
+                // Cells W and W+1 (a boundary on the right side): no pixel, only cleared.
+                sum += self.acc[i];
+                self.acc[i] = 0.0;
+            }
+            if ga < cb {
+                f(CoverageRun::Cells {
+                    y,
+                    x: x0 + ga as i32,
+                    cov: &self.row[ga..cb],
+                });
+            }
+            pos = b;
+        }
+        if pos < w {
+            let v = to_cov(sum);
+            if v > 0.0 {
+                f(CoverageRun::Span {
+                    y,
+                    x0: x0 + pos as i32,
+                    x1: x0 + w as i32,
+                    cov: v,
+                });
+            }
+        }
+        t.clear();
+    }
+
+    /// Ends a row densely (the original per-pixel form): one prefix sum over every pixel
+    /// from the first written cell to the last, then the constant tail up to the clip's
+    /// right side when it is non-zero.
+    fn finish_dense(&mut self, y: i32, x0: i32, w: usize, f: &mut impl FnMut(i32, i32, &[f32])) {
+        let lo = self.touched.iter().map(|r| r.0).min().unwrap_or(0) as usize;
+        let end = self.touched.iter().map(|r| r.1).max().unwrap_or(0) as usize;
+        let (plo, phi) = (lo.min(w), end.min(w));
+        let mut sum = 0.0f64;
+        for i in plo..phi {
+            sum += self.acc[i];
+            self.row[i] = to_cov(sum);
+        }
+        let mut hi = phi;
+        if phi < w {
+            let v = to_cov(sum);
+            if v > 0.0 {
+                self.row[phi..w].fill(v);
+                hi = w;
+            }
+        }
+        for a in &mut self.acc[lo..end] {
+            *a = 0.0;
+        }
+        self.touched.clear();
+        if plo < hi {
+            f(y, x0 + plo as i32, &self.row[plo..hi]);
         }
     }
 }

@@ -50,7 +50,7 @@ pub mod edge_table;
 pub mod fill_rule;
 
 pub use active_edges::ScanlineFiller;
-pub use coverage::CoverageRasterizer;
+pub use coverage::{CoverageRasterizer, CoverageRun};
 pub use fill_rule::FillRule;
 
 use crate::{canvas::MAX_PIXELS, RasterError, Rect, Span};

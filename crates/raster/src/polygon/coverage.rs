@@ -110,8 +110,11 @@ pub enum CoverageRun<'a> {
 struct RowAcc {
     /// `w + 2` cells (a boundary at x = W writes cells W and W+1).
     acc: Vec<f64>,
-    /// Half-open cell ranges written this row, unsorted, possibly overlapping.
-    touched: Vec<(u32, u32)>,
+    /// One bit per cell: written this row. All 0 between rows.
+    bits: Vec<u64>,
+    /// The lowest and highest word of `bits` with a bit set (`lo > hi`: none).
+    wlo: usize,
+    whi: usize,
     /// Per-pixel coverages of the current row.
     row: Vec<f32>,
 }
@@ -267,7 +270,13 @@ impl CoverageRasterizer {
         if self.cells.row.len() < w {
             self.cells.row.resize(w, 0.0);
         }
-        self.cells.touched.clear();
+        let nwords = (w + 2).div_ceil(64);
+        if self.cells.bits.len() != nwords {
+            self.cells.bits.clear();
+            self.cells.bits.resize(nwords, 0);
+        }
+        self.cells.wlo = usize::MAX;
+        self.cells.whi = 0;
         self.active.clear();
         for j in r0..r1 {
             let rel = (j - r0) as usize;
@@ -279,7 +288,7 @@ impl CoverageRasterizer {
             }
             if !self.active.is_empty() {
                 self.row_strip(j as f64, rule, wf);
-                if !self.cells.touched.is_empty() {
+                if self.cells.wlo <= self.cells.whi {
                     finish(&mut self.cells, j, w);
                 }
                 self.active.retain(|e| e.last_row > j);
@@ -334,7 +343,7 @@ impl CoverageRasterizer {
             }
         }
         if self.ys.len() > 2 {
-            self.ys.sort_unstable_by(f64::total_cmp);
+            insertion_sort_by(&mut self.ys, |a, b| a < b);
             self.ys.dedup();
         }
         for k in 0..self.ys.len() - 1 {
@@ -352,8 +361,9 @@ impl CoverageRasterizer {
             if self.band.is_empty() {
                 continue;
             }
-            self.band
-                .sort_unstable_by(|a, b| a.xa.total_cmp(&b.xa).then(a.xb.total_cmp(&b.xb)));
+            insertion_sort_by(&mut self.band, |a, b| {
+                a.xa < b.xa || (a.xa == b.xa && a.xb < b.xb)
+            });
             let crossing = self.band.windows(2).any(|p| p[0].xb > p[1].xb);
             if !crossing {
                 let band = std::mem::take(&mut self.band);
@@ -379,7 +389,7 @@ impl CoverageRasterizer {
             }
             self.cuts.push(0.0);
             self.cuts.push(1.0);
-            self.cuts.sort_unstable_by(f64::total_cmp);
+            insertion_sort_by(&mut self.cuts, |a, b| a < b);
             self.cuts.dedup();
             let band = std::mem::take(&mut self.band);
             let mut sub = std::mem::take(&mut self.sub);
@@ -397,7 +407,7 @@ impl CoverageRasterizer {
                 }));
                 let sya = ya + (yb - ya) * ta;
                 let syb = if tb == 1.0 { yb } else { ya + (yb - ya) * tb };
-                sub.sort_unstable_by(|a, b| (a.xa + a.xb).total_cmp(&(b.xa + b.xb)));
+                insertion_sort_by(&mut sub, |a, b| a.xa + a.xb < b.xa + b.xb);
                 self.emit_band(&sub, sya, syb, rule, wf);
             }
             self.band = band;
@@ -423,14 +433,25 @@ impl CoverageRasterizer {
 }
 
 impl RowAcc {
-    /// Splits a boundary at x = 0 and x = W and accumulates the clamped pieces.
+    /// Accumulates a boundary clipped to `[0, W]` (see [`RowAcc::add_clipped_slow`]); the
+    /// common case, a boundary inside the clip, goes straight to [`RowAcc::add_line`].
+    #[inline]
     fn add_clipped(&mut self, xa: f64, ya: f64, xb: f64, yb: f64, w: f64, wf: f64) {
+        if xa >= 0.0 && xb >= 0.0 && xa <= wf && xb <= wf {
+            self.add_line(xa, ya, xb, yb, w);
+        } else {
+            self.add_clipped_slow(xa, ya, xb, yb, w, wf);
+        }
+    }
+
+    /// Splits a boundary at x = 0 and x = W and accumulates the clamped pieces.
+    fn add_clipped_slow(&mut self, xa: f64, ya: f64, xb: f64, yb: f64, w: f64, wf: f64) {
         for bound in [0.0, wf] {
             if (xa < bound && xb > bound) || (xa > bound && xb < bound) {
                 let ym = ya + (yb - ya) * ((bound - xa) / (xb - xa));
                 let ym = ym.clamp(ya, yb);
-                self.add_clipped(xa, ya, bound, ym, w, wf);
-                self.add_clipped(bound, ym, xb, yb, w, wf);
+                self.add_clipped_slow(xa, ya, bound, ym, w, wf);
+                self.add_clipped_slow(bound, ym, xb, yb, w, wf);
                 return;
             }
         }
@@ -447,20 +468,29 @@ impl RowAcc {
             return;
         }
         let (xl, xr) = if xa <= xb { (xa, xb) } else { (xb, xa) };
-        let c0 = xl.floor();
-        let acc = &mut self.acc;
+        // x >= 0 here, so truncation is floor (and avoids a libm call).
+        let c0 = (xl as i64) as f64;
         if xr <= c0 + 1.0 {
-            let c = c0 as usize;
+            let c = c0 as i64 as usize;
             let xm = 0.5 * (xl + xr) - c0;
-            acc[c] += d * (1.0 - xm);
-            acc[c + 1] += d * xm;
-            self.touched.push((c as u32, c as u32 + 2));
+            self.acc[c] += d * (1.0 - xm);
+            self.acc[c + 1] += d * xm;
+            self.mark(c, c + 2);
             return;
         }
         let inv = d / (xr - xl);
-        let c1 = xr.ceil() as usize; // exclusive
-        let mut c = c0 as usize;
-        self.touched.push((c as u32, c1 as u32 + 1));
+        let c1 = {
+            // ceil(xr), exclusive end; xr >= 0.
+            let t = xr as i64 as usize;
+            if (t as f64) < xr {
+                t + 1
+            } else {
+                t
+            }
+        };
+        let mut c = c0 as i64 as usize;
+        self.mark(c, c1 + 1);
+        let acc = &mut self.acc;
         while c < c1 {
             let cf = c as f64;
             let a = xl.max(cf);
@@ -473,25 +503,83 @@ impl RowAcc {
         }
     }
 
-    /// Ends a row as runs: sorts and merges the written cell ranges, sums only inside them
-    /// (returning them to 0), and emits the constant stretches between them as spans.
-    fn finish_runs(&mut self, y: i32, x0: i32, w: usize, f: &mut impl FnMut(CoverageRun<'_>)) {
-        let t = &mut self.touched;
-        if t.len() > 1 {
-            t.sort_unstable_by_key(|r| r.0);
+    /// Marks cells `a..b` (half-open, `a < b`) as written.
+    #[inline(always)]
+    fn mark(&mut self, a: usize, b: usize) {
+        let (wa, wb) = (a / 64, (b - 1) / 64);
+        if wa == wb && wa >= self.wlo && wa <= self.whi {
+            // The common case: a few cells inside the words already in use.
+            self.bits[wa] |= (!0u64 << (a % 64)) & (!0u64 >> (63 - (b - 1) % 64));
+            return;
         }
+        let (la, hb) = (a % 64, (b - 1) % 64);
+        if wa == wb {
+            self.bits[wa] |= (!0u64 << la) & (!0u64 >> (63 - hb));
+        } else {
+            self.bits[wa] |= !0u64 << la;
+            for word in &mut self.bits[wa + 1..wb] {
+                *word = !0;
+            }
+            self.bits[wb] |= !0u64 >> (63 - hb);
+        }
+        self.wlo = self.wlo.min(wa);
+        self.whi = self.whi.max(wb);
+    }
+
+    /// The first written cell at or after `from`, if any.
+    #[inline]
+    fn next_set(&self, from: usize) -> Option<usize> {
+        let mut wi = from / 64;
+        if wi > self.whi {
+            return None;
+        }
+        let mut word = self.bits[wi] & (!0u64 << (from % 64));
+        while word == 0 {
+            wi += 1;
+            if wi > self.whi {
+                return None;
+            }
+            word = self.bits[wi];
+        }
+        Some(wi * 64 + word.trailing_zeros() as usize)
+    }
+
+    /// The first unwritten cell at or after `from` (at most the end of word `whi`).
+    #[inline]
+    fn next_clear(&self, from: usize) -> usize {
+        let mut wi = from / 64;
+        let mut word = !self.bits[wi] & (!0u64 << (from % 64));
+        while word == 0 {
+            wi += 1;
+            if wi > self.whi {
+                return wi * 64;
+            }
+            word = !self.bits[wi];
+        }
+        wi * 64 + word.trailing_zeros() as usize
+    }
+
+    /// Clears the written-cell bits.
+    #[inline]
+    fn clear_marks(&mut self) {
+        for word in &mut self.bits[self.wlo..=self.whi] {
+            *word = 0;
+        }
+        self.wlo = usize::MAX;
+        self.whi = 0;
+    }
+
+    /// Ends a row as runs: walks the maximal ranges of written cells left to right, sums
+    /// only inside them (returning them to 0), and emits the constant stretches between
+    /// them as spans.
+    fn finish_runs(&mut self, y: i32, x0: i32, w: usize, f: &mut impl FnMut(CoverageRun<'_>)) {
         let mut sum = 0.0f64;
         // Every cell before `pos` has been summed.
         let mut pos = 0usize;
-        let mut k = 0;
-        while k < t.len() {
-            let (a, mut b) = t[k];
-            k += 1;
-            while k < t.len() && t[k].0 <= b {
-                b = b.max(t[k].1);
-                k += 1;
-            }
-            let (a, b) = (a as usize, b as usize);
+        let mut from = self.wlo * 64;
+        while let Some(a) = self.next_set(from) {
+            let b = self.next_clear(a);
+            from = b;
             let ga = a.min(w);
             if pos < ga {
                 let v = to_cov(sum);
@@ -524,6 +612,7 @@ impl RowAcc {
             }
             pos = b;
         }
+        self.clear_marks();
         if pos < w {
             let v = to_cov(sum);
             if v > 0.0 {
@@ -535,15 +624,14 @@ impl RowAcc {
                 });
             }
         }
-        t.clear();
     }
 
     /// Ends a row densely (the original per-pixel form): one prefix sum over every pixel
     /// from the first written cell to the last, then the constant tail up to the clip's
     /// right side when it is non-zero.
     fn finish_dense(&mut self, y: i32, x0: i32, w: usize, f: &mut impl FnMut(i32, i32, &[f32])) {
-        let lo = self.touched.iter().map(|r| r.0).min().unwrap_or(0) as usize;
-        let end = self.touched.iter().map(|r| r.1).max().unwrap_or(0) as usize;
+        let lo = self.next_set(self.wlo * 64).unwrap_or(0);
+        let end = self.whi * 64 + 64 - self.bits[self.whi].leading_zeros() as usize;
         let (plo, phi) = (lo.min(w), end.min(w));
         let mut sum = 0.0f64;
         for i in plo..phi {
@@ -561,9 +649,40 @@ impl RowAcc {
         for a in &mut self.acc[lo..end] {
             *a = 0.0;
         }
-        self.touched.clear();
+        self.clear_marks();
         if plo < hi {
             f(y, x0 + plo as i32, &self.row[plo..hi]);
         }
+    }
+}
+
+/// Sorts by a strict "less": insertion sort for the short lists of a band (the standard
+/// library's sort costs more on a few elements), the standard unstable sort beyond 32
+/// elements (so that a row crossed by thousands of edges is not quadratic).
+#[inline]
+fn insertion_sort_by<T: Copy>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
+    if v.len() > 32 {
+        v.sort_unstable_by(|a, b| {
+            if less(a, b) {
+                std::cmp::Ordering::Less
+            } else if less(b, a) {
+                std::cmp::Ordering::Greater
+            } else {
+                std::cmp::Ordering::Equal
+            }
+        });
+        return;
+    }
+    for i in 1..v.len() {
+        if !less(&v[i], &v[i - 1]) {
+            continue;
+        }
+        let cur = v[i];
+        let mut j = i;
+        while j > 0 && less(&cur, &v[j - 1]) {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = cur;
     }
 }

@@ -54,7 +54,30 @@ pub fn encode(image: &Image, format: Format) -> Result<Vec<u8>, CliError> {
 }
 
 /// One linear channel to an 8-bit sRGB level (IEC 61966-2-1, clamped, nearest level).
+///
+/// Bit-identical to [`srgb8_curve`], which evaluates the curve in f64, but without a `powf`
+/// per channel: the result is a step function of the f32 input, so it is read from the 255
+/// step thresholds (each the least f32 whose curve value rounds up to its level, found by
+/// bisection on the curve itself) and a table of the level at the start of each block of
+/// 2¹⁶ consecutive f32 bit patterns.
+#[inline]
 pub fn srgb8(linear: f32) -> u8 {
+    if linear.is_nan() || linear <= 0.0 {
+        return 0;
+    }
+    if linear >= 1.0 {
+        return 255;
+    }
+    let t = srgb_table();
+    let mut v = t.block_level[(linear.to_bits() >> SRGB_BLOCK_SHIFT) as usize];
+    while v < 255 && linear >= t.threshold[usize::from(v) + 1] {
+        v += 1;
+    }
+    v
+}
+
+/// The reference: one linear channel to an 8-bit sRGB level by evaluating the curve in f64.
+pub fn srgb8_curve(linear: f32) -> u8 {
     let c = if linear.is_nan() {
         0.0
     } else {
@@ -69,9 +92,52 @@ pub fn srgb8(linear: f32) -> u8 {
     (v * 255.0).round() as u8
 }
 
+/// f32 bit patterns per block of [`SrgbTable::block_level`].
+const SRGB_BLOCK_SHIFT: u32 = 16;
+
+/// The step thresholds of [`srgb8_curve`] on the f32 inputs in [0, 1].
+struct SrgbTable {
+    /// `threshold[k]` is the least f32 `x` with `srgb8_curve(x) >= k` (index 0 unused).
+    threshold: [f32; 256],
+    /// The level of the first f32 of each block of 2¹⁶ bit patterns below 1.0.
+    block_level: Vec<u8>,
+}
+
+fn srgb_table() -> &'static SrgbTable {
+    static TABLE: std::sync::OnceLock<SrgbTable> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let one = 1.0f32.to_bits();
+        let mut threshold = [0.0f32; 256];
+        for (k, t) in threshold.iter_mut().enumerate().skip(1) {
+            // The curve is monotone in x, and so in the bits of non-negative x.
+            let (mut lo, mut hi) = (0u32, one); // curve(lo) < k <= curve(hi)
+            while hi - lo > 1 {
+                let mid = lo + (hi - lo) / 2;
+                if usize::from(srgb8_curve(f32::from_bits(mid))) >= k {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            *t = f32::from_bits(hi);
+        }
+        let block_level = (0..=(one >> SRGB_BLOCK_SHIFT))
+            .map(|b| srgb8_curve(f32::from_bits(b << SRGB_BLOCK_SHIFT)))
+            .collect();
+        SrgbTable {
+            threshold,
+            block_level,
+        }
+    })
+}
+
 /// The image as 8-bit sRGB, row-major from the top, 3 bytes per pixel.
 pub fn to_srgb8(image: &Image) -> Vec<u8> {
-    image.pixels.iter().flat_map(|p| p.map(srgb8)).collect()
+    let mut out = Vec::with_capacity(image.pixels.len() * 3);
+    for p in &image.pixels {
+        out.extend_from_slice(&[srgb8(p[0]), srgb8(p[1]), srgb8(p[2])]);
+    }
+    out
 }
 
 /// PNG bytes (8-bit RGB, sRGB chunk).
@@ -140,6 +206,44 @@ mod tests {
         for i in 0..=100_000 {
             let c = i as f32 / 100_000.0;
             assert_eq!(srgb8(c), srgb8_by_inverse(f64::from(c)), "c = {c}");
+        }
+    }
+
+    #[test]
+    fn srgb_table_is_the_curve_at_every_step() {
+        // Both are monotone step functions of the input, so agreeing on both sides of every
+        // step of the curve (and at the ends) makes them equal on every f32.
+        let t = srgb_table();
+        for k in 1..=255usize {
+            let x = t.threshold[k];
+            let below = f32::from_bits(x.to_bits() - 1);
+            assert_eq!(usize::from(srgb8_curve(x)), k, "curve at threshold {k}");
+            assert_eq!(usize::from(srgb8_curve(below)), k - 1, "curve below {k}");
+            for y in [x, below, f32::from_bits(x.to_bits() + 1)] {
+                assert_eq!(srgb8(y), srgb8_curve(y), "x = {y:e}");
+            }
+        }
+        // Seeded random bit patterns in [0, 1], and the special values.
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..200_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let x = f32::from_bits((s >> 32) as u32 % (1.0f32.to_bits() + 1));
+            assert_eq!(srgb8(x), srgb8_curve(x), "x = {x:e}");
+        }
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            2.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1e-45,
+        ] {
+            assert_eq!(srgb8(x), srgb8_curve(x), "x = {x:e}");
         }
     }
 

@@ -25,7 +25,7 @@ pub const fn gamma(n: u32) -> f64 {
 }
 
 /// The smallest `f64` greater than `x` (`x` itself for +∞ and NaN).
-#[inline]
+#[inline(always)]
 pub fn next_float_up(x: f64) -> f64 {
     if x.is_infinite() && x > 0.0 || x.is_nan() {
         return x;
@@ -37,7 +37,7 @@ pub fn next_float_up(x: f64) -> f64 {
 }
 
 /// The largest `f64` less than `x` (`x` itself for −∞ and NaN).
-#[inline]
+#[inline(always)]
 pub fn next_float_down(x: f64) -> f64 {
     if x.is_infinite() && x < 0.0 || x.is_nan() {
         return x;
@@ -62,7 +62,7 @@ pub fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
 /// per-axis absolute error bound `p_error` and geometric normal `n`, unit length) in
 /// direction `w`. The result lies on the side of the surface that `w` points into, farther
 /// from it than the error in `p`.
-#[inline]
+#[inline(always)]
 pub fn offset_ray_origin(p: DVec3, p_error: DVec3, n: DVec3, w: DVec3) -> DVec3 {
     let d = n.abs().dot(p_error);
     let mut offset = n * d;

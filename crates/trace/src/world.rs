@@ -171,7 +171,7 @@ impl<'a> SceneIntersector<'a> {
     }
 
     /// The closest hit with `t_min < t < t_max`; on equal `t`, the lower object index.
-    #[inline]
+    #[inline(always)]
     pub fn closest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ObjectHit> {
         let br = BoundsRay::new(ray);
         let mut best: Option<ObjectHit> = None;
@@ -203,7 +203,7 @@ impl<'a> SceneIntersector<'a> {
     }
 
     /// True when any object has a hit with `t_min < t < t_max`.
-    #[inline]
+    #[inline(always)]
     pub fn any_hit(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         let br = BoundsRay::new(ray);
         self.entries

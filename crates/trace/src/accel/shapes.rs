@@ -18,7 +18,7 @@ use glam::Vec3A;
 /// The BVH over bounded shapes; items are indices into the slice of bounds it was built on.
 #[derive(Debug, Clone, Default)]
 pub struct ShapeBvh {
-    nodes: Vec<BinNode>,
+    nodes: Vec<ShapeNode>,
     items: Vec<u32>,
 }
 
@@ -59,6 +59,65 @@ fn next_f32(f: f32, upward: bool) -> f32 {
 }
 
 /// γ(3) for f64 (pbrt-v4), rounded up.
+/// A flattened node with its f32 box widened to f64 once, at build time.
+#[derive(Debug, Clone, Copy)]
+struct ShapeNode {
+    /// `[min, max]`.
+    planes: [[f64; 3]; 2],
+    /// Inner: right child index. Leaf: first item.
+    offset: u32,
+    /// Inner: split axis. Leaf: `LEAF_FLAG | count`.
+    meta: u32,
+}
+
+impl From<&BinNode> for ShapeNode {
+    fn from(n: &BinNode) -> Self {
+        Self {
+            planes: [n.min.map(f64::from), n.max.map(f64::from)],
+            offset: n.offset,
+            meta: n.meta,
+        }
+    }
+}
+
+/// A LIFO of node indices that lives on the call stack while it holds at most 32 entries
+/// (any balanced tree of 2³² leaves) and spills to the heap beyond, so deep trees still work.
+struct TraversalStack {
+    inline: [u32; 32],
+    len: usize,
+    spill: Vec<u32>,
+}
+
+impl TraversalStack {
+    #[inline]
+    fn new() -> Self {
+        Self {
+            inline: [0; 32],
+            len: 0,
+            spill: Vec::new(),
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, x: u32) {
+        if self.len < self.inline.len() {
+            self.inline[self.len] = x;
+            self.len += 1;
+        } else {
+            self.spill.push(x);
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<u32> {
+        if let Some(x) = self.spill.pop() {
+            return Some(x);
+        }
+        self.len = self.len.checked_sub(1)?;
+        Some(self.inline[self.len])
+    }
+}
+
 const GAMMA3_F64: f64 = 3.0 * (f64::EPSILON * 0.5) / (1.0 - 3.0 * (f64::EPSILON * 0.5)) * 1.0001;
 
 impl ShapeBvh {
@@ -83,14 +142,14 @@ impl ShapeBvh {
             traversal_cost: 1.0,
         };
         let tree = build(prims, params);
-        let mut bvh = ShapeBvh {
-            nodes: Vec::new(),
-            items: tree.order.clone(),
-        };
+        let mut flat: Vec<BinNode> = Vec::new();
         if let Some(root) = &tree.root {
-            flatten(root, &mut bvh.nodes);
+            flatten(root, &mut flat);
         }
-        bvh
+        ShapeBvh {
+            nodes: flat.iter().map(ShapeNode::from).collect(),
+            items: tree.order.clone(),
+        }
     }
 
     /// Number of items in the tree.
@@ -103,28 +162,36 @@ impl ShapeBvh {
         self.items.is_empty()
     }
 
-    /// Entry distance of the ray into node `n` within `[t_min, t_max]`, or `None`.
-    #[inline]
-    fn slab(n: &BinNode, o: [f64; 3], inv: [f64; 3], t_min: f64, t_max: f64) -> Option<f64> {
+    /// True when the ray's segment `[t_min, t_max]` meets node `n`'s box. `near` holds, per
+    /// axis, 0 when the direction's sign bit is clear (enter through `min`) and 1 otherwise.
+    ///
+    /// Branch-free Williams et al. (2005) slab test: with the planes chosen by the sign of
+    /// the direction, the entry distance is never larger than the exit one. An origin on a
+    /// slab plane with a parallel ray gives 0·∞ = NaN, which `max`/`min` ignore, so that
+    /// axis constrains nothing (the origin lies in the closed slab).
+    #[inline(always)]
+    fn slab(
+        n: &ShapeNode,
+        o: [f64; 3],
+        inv: [f64; 3],
+        near: [usize; 3],
+        t_min: f64,
+        t_max: f64,
+    ) -> bool {
         let (mut lo, mut hi) = (t_min, t_max);
         for k in 0..3 {
-            let t0 = (f64::from(n.min[k]) - o[k]) * inv[k];
-            let t1 = (f64::from(n.max[k]) - o[k]) * inv[k];
-            let (near, far) = if t0 <= t1 {
-                (t0, t1)
-            } else if t1 < t0 {
-                (t1, t0)
-            } else {
-                continue; // 0·∞: origin on the slab plane, parallel ray: no constraint
-            };
-            lo = lo.max(near);
-            hi = hi.min(far * (1.0 + 2.0 * GAMMA3_F64));
+            let t_near = (n.planes[near[k]][k] - o[k]) * inv[k];
+            let t_far = (n.planes[1 - near[k]][k] - o[k]) * inv[k];
+            lo = lo.max(t_near);
+            // widen the exit by the slab arithmetic's rounding (Ize 2013: 1 + 2γ3)
+            hi = hi.min(t_far * (1.0 + 2.0 * GAMMA3_F64));
         }
-        (lo <= hi).then_some(lo)
+        lo <= hi
     }
 
     /// Visits candidate items nearest-subtree first. `visit(item)` tests the item and
     /// returns the current limit on `t` (subtrees entered beyond it are skipped).
+    #[inline(always)]
     pub fn closest(&self, ray: &Ray, t_min: f64, t_max: f64, mut visit: impl FnMut(u32) -> f64) {
         if self.nodes.is_empty() {
             return;
@@ -132,12 +199,13 @@ impl ShapeBvh {
         let o = ray.origin.to_array();
         let d = ray.dir.to_array();
         let inv = d.map(|x| 1.0 / x);
+        let near = inv.map(|x| usize::from(x.is_sign_negative()));
         let mut limit = t_max;
-        let mut stack: Vec<usize> = Vec::with_capacity(64);
+        let mut stack = TraversalStack::new();
         let mut cur = 0usize;
         loop {
             let n = &self.nodes[cur];
-            if Self::slab(n, o, inv, t_min, limit).is_some() {
+            if Self::slab(n, o, inv, near, t_min, limit) {
                 if n.meta & LEAF_FLAG != 0 {
                     let s = n.offset as usize;
                     for &item in &self.items[s..s + (n.meta & !LEAF_FLAG) as usize] {
@@ -150,19 +218,20 @@ impl ShapeBvh {
                     } else {
                         (n.offset as usize, cur + 1)
                     };
-                    stack.push(second);
+                    stack.push(second as u32);
                     cur = first;
                     continue;
                 }
             }
             match stack.pop() {
-                Some(c) => cur = c,
+                Some(c) => cur = c as usize,
                 None => return,
             }
         }
     }
 
     /// True when `test(item)` holds for some item whose box the ray enters in `[t_min, t_max]`.
+    #[inline(always)]
     pub fn any(
         &self,
         ray: &Ray,
@@ -188,6 +257,18 @@ impl ShapeBvh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn traversal_stack_is_lifo_past_its_inline_part() {
+        let mut s = TraversalStack::new();
+        for x in 0..200 {
+            s.push(x);
+        }
+        for x in (0..200).rev() {
+            assert_eq!(s.pop(), Some(x));
+        }
+        assert_eq!(s.pop(), None);
+    }
 
     #[test]
     fn outward_rounding_contains_the_f64_value() {

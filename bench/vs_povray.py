@@ -2,6 +2,8 @@
 """Render examples/scenes with scanray and POV-Ray 3.7 and compare time and pixels.
 
 Usage: python3 bench/vs_povray.py [--sizes 640x480,2560x1920] [--repeat N] [--scenes a,b]
+                                  [--threads 1,0]
+SCANRAY_BIN=path/to/scanray skips the cargo build.
 
 Installs what is missing: POV-Ray with `apt-get update && apt-get install -y povray`,
 Pillow and numpy with pip. Builds scanray in release mode with cargo.
@@ -50,6 +52,8 @@ def ensure_tools():
 
 
 def build_scanray():
+    if os.environ.get("SCANRAY_BIN"):
+        return os.environ["SCANRAY_BIN"]
     target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
     subprocess.run(["cargo", "build", "--release", "-p", "scanray"], cwd=ROOT, check=True)
     return os.path.join(target, "release", "scanray")
@@ -172,6 +176,7 @@ def main():
     ap.add_argument("--sizes", default="640x480,2560x1920")
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--scenes", default="")
+    ap.add_argument("--threads", default="1,0", help="thread counts to run; 0 = all threads")
     ap.add_argument("--keep", default="", help="folder to keep the PNGs and .pov files in")
     args = ap.parse_args()
     ensure_tools()
@@ -200,7 +205,7 @@ def main():
             pov = os.path.join(work, "%s_%dx%d.pov" % (name, w, h))
             with open(pov, "w") as f:
                 f.write(to_pov(scene, w, h))
-            for threads in (1, 0):
+            for threads in [int(t) for t in args.threads.split(",")]:
                 p_png = os.path.join(work, "%s_%dx%d_pov.png" % (name, w, h))
                 s_png = os.path.join(work, "%s_%dx%d_scanray.png" % (name, w, h))
                 tp = wall(pov_cmd(pov, p_png, w, h, threads), args.repeat)

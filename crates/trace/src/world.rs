@@ -85,7 +85,7 @@ enum Entry<'a> {
 }
 
 impl Entry<'_> {
-    #[inline]
+    #[inline(always)]
     fn intersect(&self, ray: &Ray, br: &BoundsRay, t_min: f64, t_max: f64) -> Option<Hit> {
         match self {
             Entry::Prim(Primitive::Sphere(s)) => s.intersect(ray, t_min, t_max),
@@ -101,7 +101,7 @@ impl Entry<'_> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn hits_any(&self, ray: &Ray, br: &BoundsRay, t_min: f64, t_max: f64) -> bool {
         match self {
             Entry::Prim(Primitive::Sphere(s)) => s.hits_any(ray, t_min, t_max),

@@ -3,7 +3,8 @@
 //! Checks: a bad scene fails with exactly one `scanray: error: file:line:col: ...` line and
 //! leaves no file; PFM has the header, size, little-endian floats and bottom-up rows of the
 //! format, and agrees with the PPM through the sRGB curve; PNG decodes at the requested
-//! size; no arguments writes the demo to `scanray-demo.png`.
+//! size; no arguments writes the demo to `scanray-demo.png`; mesh loader warnings (a missing
+//! MTL file or material) reach stderr as `scanray: warning: scene.toml:line:col: ...` lines.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -246,4 +247,70 @@ fn no_arguments_writes_the_demo() {
     let dec = png::Decoder::new(std::fs::File::open(dir.join("scanray-demo.png")).unwrap());
     let info = dec.read_info().unwrap().info().clone();
     assert_eq!((info.width, info.height), (640, 480));
+}
+
+/// A camera, a light and one mesh object named `file`, for the mesh warning tests.
+fn mesh_scene(file: &str) -> String {
+    format!(
+        r#"[camera]
+eye = [0, 1, 4]
+look_at = [0, 1, 0]
+up = [0, 1, 0]
+fov = 60
+[image]
+width = 6
+height = 4
+[[lights]]
+type = "point"
+position = [0, 1.5, 1]
+color = [1, 1, 1]
+[[objects]]
+type = "mesh"
+file = "{file}"
+"#
+    )
+}
+
+#[test]
+fn mesh_loader_warnings_reach_the_user_with_the_scene_location() {
+    // CornellBox-Glossy uses a material `light` its MTL file does not define.
+    let dir = scratch("mesh-warn");
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../mesh/tests/data");
+    for f in ["CornellBox-Glossy.obj", "CornellBox-Glossy.mtl"] {
+        std::fs::copy(data.join(f), dir.join(f)).unwrap();
+    }
+    std::fs::write(dir.join("s.toml"), mesh_scene("CornellBox-Glossy.obj")).unwrap();
+    let out = run(&dir, &["render", "s.toml", "--quiet", "-o", "s.png"]);
+    assert!(out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{stderr}");
+    // `file = ...` is on line 15, its value starts at column 8.
+    assert!(
+        lines[0].starts_with("scanray: warning: s.toml:15:8: objects[0]: ")
+            && lines[0].contains("CornellBox-Glossy.obj:")
+            && lines[0].contains("material 'light' is not defined; using the default material"),
+        "{stderr}"
+    );
+    assert_eq!(
+        files_in(&dir)[..2],
+        ["CornellBox-Glossy.mtl", "CornellBox-Glossy.obj"]
+    );
+    assert!(dir.join("s.png").exists());
+
+    // A missing MTL file is a warning too, and the mesh still renders.
+    let obj = "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+    std::fs::write(dir.join("tri.obj"), obj).unwrap();
+    std::fs::write(dir.join("t.toml"), mesh_scene("tri.obj")).unwrap();
+    let out = run(&dir, &["render", "t.toml", "--quiet", "-o", "t.png"]);
+    assert!(out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.lines().any(
+            |l| l.starts_with("scanray: warning: t.toml:15:8: objects[0]: ")
+                && l.contains("cannot read material library 'missing.mtl'")
+        ),
+        "{stderr}"
+    );
+    assert!(dir.join("t.png").exists());
 }

@@ -20,4 +20,7 @@ pub mod parse;
 pub mod reader;
 
 pub use error::SceneError;
-pub use parse::{check_image, load_scene, parse_scene, MAX_DEPTH, MAX_PIXELS, MAX_SAMPLES};
+pub use parse::{
+    check_image, load_scene, load_scene_with_warnings, parse_scene, parse_scene_with_warnings,
+    MAX_DEPTH, MAX_PIXELS, MAX_SAMPLES,
+};

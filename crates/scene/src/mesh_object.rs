@@ -30,20 +30,22 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock, Weak};
 
-type Cached = (Weak<MeshData>, Vec<MeshMaterial>);
+/// A loaded mesh: its shared data, its materials and its loader's warnings.
+type Loaded = (Arc<MeshData>, Vec<MeshMaterial>, Vec<String>);
+type Cached = (Weak<MeshData>, Vec<MeshMaterial>, Vec<String>);
 
 fn cache() -> &'static Mutex<HashMap<PathBuf, Cached>> {
     static CACHE: OnceLock<Mutex<HashMap<PathBuf, Cached>>> = OnceLock::new();
     CACHE.get_or_init(|| Mutex::new(HashMap::new()))
 }
 
-/// Loads (or reuses) the mesh at `path`: its shared data and its materials.
-fn load(path: &std::path::Path) -> Result<(Arc<MeshData>, Vec<MeshMaterial>), String> {
+/// Loads (or reuses) the mesh at `path`: its shared data, its materials and warnings.
+fn load(path: &std::path::Path) -> Result<Loaded, String> {
     let key = std::fs::canonicalize(path).map_err(|e| format!("{}: {e}", path.display()))?;
     if let Ok(c) = cache().lock() {
-        if let Some((weak, mats)) = c.get(&key) {
+        if let Some((weak, mats, warnings)) = c.get(&key) {
             if let Some(data) = weak.upgrade() {
-                return Ok((data, mats.clone()));
+                return Ok((data, mats.clone(), warnings.clone()));
             }
         }
     }
@@ -57,10 +59,17 @@ fn load(path: &std::path::Path) -> Result<(Arc<MeshData>, Vec<MeshMaterial>), St
     .map_err(|e| format!("{}: {e}", path.display()))?;
     let data = Arc::new(data);
     if let Ok(mut c) = cache().lock() {
-        c.retain(|_, (w, _)| w.strong_count() > 0);
-        c.insert(key, (Arc::downgrade(&data), mesh.materials.clone()));
+        c.retain(|_, (w, _, _)| w.strong_count() > 0);
+        c.insert(
+            key,
+            (
+                Arc::downgrade(&data),
+                mesh.materials.clone(),
+                mesh.warnings.clone(),
+            ),
+        );
     }
-    Ok((data, mesh.materials))
+    Ok((data, mesh.materials, mesh.warnings))
 }
 
 fn to_material(m: &MeshMaterial) -> Material {
@@ -106,7 +115,9 @@ pub fn mesh(t: &TableReader<'_>, ctx: &mut ObjectContext<'_>) -> Result<Object, 
         None => None,
     };
     let path = ctx.base_dir.join(file);
-    let (data, materials) = load(&path).map_err(|e| t.error(&file_span, e))?;
+    let (data, materials, warnings) = load(&path).map_err(|e| t.error(&file_span, e))?;
+    ctx.warnings
+        .extend(warnings.iter().map(|w| t.error(&file_span, w).to_string()));
     let (material, base) = match override_material {
         Some(m) => (m, None),
         None => {

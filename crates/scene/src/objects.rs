@@ -49,6 +49,8 @@ pub struct ObjectContext<'a> {
     pub base_dir: &'a Path,
     /// The scene's materials (a loader may add its own, e.g. from an MTL file).
     pub materials: &'a mut Materials,
+    /// Warnings for the user, each one line `file:line:column: message`.
+    pub warnings: &'a mut Vec<String>,
 }
 
 impl ObjectContext<'_> {

@@ -55,8 +55,15 @@ pub fn check_image(image: &ImageSettings) -> Result<(), String> {
     Ok(())
 }
 
-/// Reads a scene from a file; errors name the file as given.
+/// Reads a scene from a file; errors name the file as given. Warnings are dropped; see
+/// [`load_scene_with_warnings`].
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    load_scene_with_warnings(path).map(|(scene, _)| scene)
+}
+
+/// Reads a scene from a file, with the warnings of its loaders (e.g. a mesh whose MTL file
+/// or material is missing), each one line `scene.toml:line:column: message`.
+pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| SceneError {
         file: name.clone(),
@@ -64,11 +71,21 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
         message: format!("cannot read the scene: {e}"),
     })?;
     let base = path.parent().unwrap_or_else(|| Path::new(""));
-    parse_scene(&text, &name, base)
+    parse_scene_with_warnings(&text, &name, base)
 }
 
 /// Parses scene text. `file_name` is used in messages; `base_dir` resolves relative paths.
+/// Warnings are dropped; see [`parse_scene_with_warnings`].
 pub fn parse_scene(text: &str, file_name: &str, base_dir: &Path) -> Result<Scene, SceneError> {
+    parse_scene_with_warnings(text, file_name, base_dir).map(|(scene, _)| scene)
+}
+
+/// Parses scene text, with the warnings of its loaders (see [`load_scene_with_warnings`]).
+pub fn parse_scene_with_warnings(
+    text: &str,
+    file_name: &str,
+    base_dir: &Path,
+) -> Result<(Scene, Vec<String>), SceneError> {
     let src = Source {
         file: file_name,
         text,
@@ -103,22 +120,25 @@ pub fn parse_scene(text: &str, file_name: &str, base_dir: &Path) -> Result<Scene
         .collect::<Result<Vec<_>, _>>()?;
 
     let mut objects = Vec::new();
+    let mut warnings = Vec::new();
     let mut ctx = ObjectContext {
         base_dir,
         materials: &mut materials,
+        warnings: &mut warnings,
     };
     for t in top.tables("objects")? {
         objects.push(parse_object(&t, &mut ctx)?);
     }
 
-    Ok(Scene {
+    let scene = Scene {
         camera,
         image,
         world,
         materials: materials.list,
         lights,
         objects,
-    })
+    };
+    Ok((scene, warnings))
 }
 
 fn toml_error(src: Source<'_>, e: &toml::de::Error) -> SceneError {

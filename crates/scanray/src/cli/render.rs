@@ -64,10 +64,13 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
         return Err(CliError("--threads must be at least 1".into()));
     }
 
-    let mut scene = match &args.scene {
-        Some(path) => scanray_scene::load_scene(path)?,
-        None => scanray_scene::demo::demo_scene()?,
+    let (mut scene, warnings) = match &args.scene {
+        Some(path) => scanray_scene::load_scene_with_warnings(path)?,
+        None => (scanray_scene::demo::demo_scene()?, Vec::new()),
     };
+    for w in &warnings {
+        eprintln!("scanray: warning: {w}");
+    }
     let im = &mut scene.image;
     im.width = args.width.unwrap_or(im.width);
     im.height = args.height.unwrap_or(im.height);

@@ -596,6 +596,24 @@ impl PolygonPainter {
         space: BlendSpace,
     ) -> Result<(), RasterError> {
         let clip = canvas.bounds();
+        self.fill_in(canvas, clip, contours, rule, color, aa, space)
+    }
+
+    /// [`PolygonPainter::fill`] restricted to `clip` (intersected with the canvas): pixels
+    /// outside it are left alone. With a tight clip (the polygon's bounding box) this keeps
+    /// supersampling's mask small.
+    #[allow(clippy::too_many_arguments)]
+    pub fn fill_in(
+        &mut self,
+        canvas: &mut Canvas,
+        clip: Rect,
+        contours: &[Vec<[f64; 2]>],
+        rule: FillRule,
+        color: Rgba8,
+        aa: Antialias,
+        space: BlendSpace,
+    ) -> Result<(), RasterError> {
+        let clip = clip.intersect(&canvas.bounds());
         match aa {
             Antialias::None => self.spans.for_each_span(contours, rule, clip, |s| {
                 canvas.fill_span(s.y, s.x0, s.x1, color)

@@ -101,3 +101,75 @@ fn missing_input_is_one_line() {
     );
     assert!(!out.exists());
 }
+
+/// The IEC 61966-2-1 sRGB encoding curve, written out independently of the library.
+fn srgb_encode(l: f64) -> f64 {
+    if l <= 0.0031308 {
+        12.92 * l
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+#[test]
+fn blend_space_changes_edges_and_translucent_paint_as_the_closed_form_says() {
+    // White over opaque black: column 10 of rows 0-1 is half covered (the white rect ends
+    // at x = 10.5, and SVG pixel 10 covers [10, 11]); rows 2-3 are white at 50 % opacity.
+    // sRGB blending mixes the code values: round(0.5·255) = 128. Linear blending mixes
+    // light: encode(0.5·1 + 0.5·0)·255 = 187.5.
+    let d = tmp_dir("blend");
+    let svg = d.join("in.svg");
+    std::fs::write(
+        &svg,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="4">
+  <rect width="20" height="4" fill="#000"/>
+  <rect width="10.5" height="2" fill="#fff"/>
+  <rect y="2" width="20" height="2" fill="#fff" fill-opacity="0.5"/>
+</svg>"##,
+    )
+    .unwrap();
+    let render = |extra: &[&str], name: &str| {
+        let out = d.join(name);
+        let st = Command::new(env!("CARGO_BIN_EXE_scanray"))
+            .args(["draw", svg.to_str().unwrap(), "-o", out.to_str().unwrap()])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            st.status.success(),
+            "{}",
+            String::from_utf8_lossy(&st.stderr)
+        );
+        let (w, h, px) = decode(&out);
+        assert_eq!((w, h), (20, 4));
+        px
+    };
+    let default = render(&[], "default.png");
+    let srgb = render(&["--blend", "srgb"], "srgb.png");
+    let linear = render(&["--blend", "linear"], "linear.png");
+    assert_eq!(default, srgb, "sRGB is the default");
+    let at = |px: &[u8], x: usize, y: usize| px[(y * 20 + x) * 4..(y * 20 + x) * 4 + 4].to_vec();
+    let alpha = (0.5f64 * 255.0).round() / 255.0; // fill-opacity as stored, 128/255
+    let want_srgb_edge = (0.5f64 * 255.0).round();
+    let want_lin_edge = srgb_encode(0.5) * 255.0;
+    let want_srgb_half = alpha * 255.0;
+    let want_lin_half = srgb_encode(alpha) * 255.0;
+    for (px, edge, half) in [
+        (&srgb, want_srgb_edge, want_srgb_half),
+        (&linear, want_lin_edge, want_lin_half),
+    ] {
+        for y in 0..2 {
+            assert_eq!(at(px, 9, y), [255, 255, 255, 255]);
+            assert_eq!(at(px, 11, y), [0, 0, 0, 255]);
+            let e = at(px, 10, y);
+            assert!((e[0] as f64 - edge).abs() <= 1.0, "edge {e:?} vs {edge}");
+            assert_eq!((e[0], e[1], e[3]), (e[2], e[2], 255));
+        }
+        for x in [0, 7, 19] {
+            let h = at(px, x, 3);
+            assert!((h[0] as f64 - half).abs() <= 1.0, "half {h:?} vs {half}");
+        }
+    }
+    // The two spaces differ by about 60 code values here, the point of the option.
+    assert!(at(&linear, 10, 0)[0] >= at(&srgb, 10, 0)[0] + 50);
+}

@@ -34,7 +34,7 @@
 
 pub mod render;
 
-use scanray_raster::{Antialias, Canvas, RasterError};
+use scanray_raster::{Antialias, BlendSpace, Canvas, RasterError};
 use std::fmt;
 
 pub use render::render_tree;
@@ -49,6 +49,9 @@ pub struct SvgOptions {
     pub width: Option<u32>,
     /// Flattening tolerance in device pixels (default 0.1).
     pub tolerance: f64,
+    /// Where antialiased edges and translucent paint are blended: on the sRGB bytes
+    /// (default, as browsers and resvg do) or in linear light.
+    pub blend: BlendSpace,
 }
 
 impl Default for SvgOptions {
@@ -57,6 +60,7 @@ impl Default for SvgOptions {
             aa: Antialias::Exact,
             width: None,
             tolerance: scanray_raster::path::DEFAULT_TOLERANCE,
+            blend: BlendSpace::Srgb,
         }
     }
 }

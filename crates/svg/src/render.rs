@@ -6,8 +6,8 @@
 
 use crate::{SvgError, SvgOptions, Warning};
 use scanray_raster::path::{Affine, Path};
-use scanray_raster::{polygon_mask, Dash, FillRule, LineCap, LineJoin, Point, Rect, Rgba8, Stroke};
-use scanray_raster::{Antialias, Canvas};
+use scanray_raster::{Antialias, Canvas, PolygonPainter};
+use scanray_raster::{Dash, FillRule, LineCap, LineJoin, Point, Rect, Rgba8, Stroke};
 use usvg::tiny_skia_path::PathSegment;
 
 /// The deepest group nesting rendered with layers (each layer is a full canvas).
@@ -15,6 +15,8 @@ const MAX_LAYER_DEPTH: usize = 16;
 
 struct Ctx<'a> {
     opts: &'a SvgOptions,
+    /// The scan converters and their buffers, reused across every fill and stroke.
+    painter: PolygonPainter,
     warnings: Vec<Warning>,
     width: u32,
     height: u32,
@@ -66,6 +68,7 @@ pub fn render_tree(
         .then_after(&Affine::scale(width as f64 / sw, height as f64 / sh));
     let mut ctx = Ctx {
         opts,
+        painter: PolygonPainter::new(),
         warnings: Vec::new(),
         width,
         height,
@@ -298,7 +301,8 @@ fn stroke(
     fill(&device, FillRule::NonZero, c, canvas, ctx)
 }
 
-/// Scan-converts contours over their bounding box (clipped to the canvas) and blends.
+/// Scan-converts contours over their bounding box (clipped to the canvas) and blends them
+/// through [`PolygonPainter`].
 fn fill(
     contours: &[Vec<[f64; 2]>],
     rule: FillRule,
@@ -327,21 +331,9 @@ fn fill(
         clamp((x1 + 0.5).ceil() + 1.0),
         clamp((y1 + 0.5).ceil() + 1.0),
     );
-    let clip = bbox.intersect(&canvas.bounds());
-    if clip.is_empty() {
-        return Ok(());
-    }
-    let mask = polygon_mask(contours, rule, clip, ctx.opts.aa)?;
-    let w = clip.width() as usize;
-    for (i, &m) in mask.iter().enumerate() {
-        if m <= 0.0 {
-            continue;
-        }
-        let cov = (m.min(1.0) * 255.0).round() as u8;
-        if cov > 0 {
-            let p = Point::new(clip.x0 + (i % w) as i32, clip.y0 + (i / w) as i32);
-            canvas.blend_pixel(p, c, cov);
-        }
-    }
+    // The painter streams exact coverage as runs (solid interiors as span fills) and
+    // blends in the chosen space; the bounding box keeps supersampling's mask small.
+    ctx.painter
+        .fill_in(canvas, bbox, contours, rule, c, ctx.opts.aa, ctx.opts.blend)?;
     Ok(())
 }

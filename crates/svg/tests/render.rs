@@ -170,3 +170,73 @@ fn errors_carry_positions() {
     ));
     assert!(render_svg(b"", &SvgOptions::default()).is_err());
 }
+
+/// The renderer blends through the run-based painter; a path's pixels must equal the
+/// per-pixel reference: its coverage mask (`polygon_mask` on the same contours, SVG − ½)
+/// quantized to 8 bits and blended pixel by pixel. Two overlapping translucent polygons,
+/// a self-intersecting even-odd star, every antialiasing mode, both blend spaces.
+#[test]
+fn painter_output_equals_per_pixel_mask_blending() {
+    use scanray_raster::{polygon_mask, BlendSpace, FillRule, Rect};
+    let a = [[1.3, 2.7], [30.2, 5.1], [12.5, 28.9]];
+    let b = [
+        [4.0, 30.0],
+        [20.25, 1.5],
+        [31.0, 26.0],
+        [2.0, 9.0],
+        [28.0, 12.0],
+    ];
+    let pts = |p: &[[f64; 2]]| {
+        p.iter()
+            .map(|q| format!("{},{}", q[0], q[1]))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let svg = format!(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="32" height="32">
+        <polygon points="{}" fill="#1e78dc" fill-opacity="0.6"/>
+        <polygon points="{}" fill="#f0a000" fill-rule="evenodd"/></svg>"##,
+        pts(&a),
+        pts(&b)
+    );
+    let shifted = |p: &[[f64; 2]]| vec![p.iter().map(|q| [q[0] - 0.5, q[1] - 0.5]).collect()];
+    let layers = [
+        (
+            shifted(&a),
+            FillRule::NonZero,
+            Rgba8::new(0x1e, 0x78, 0xdc, 153),
+        ),
+        (shifted(&b), FillRule::EvenOdd, Rgba8::rgb(0xf0, 0xa0, 0x00)),
+    ];
+    for aa in [Antialias::Exact, Antialias::Supersample(4), Antialias::None] {
+        for blend in [BlendSpace::Srgb, BlendSpace::Linear] {
+            let opts = SvgOptions {
+                aa,
+                blend,
+                ..SvgOptions::default()
+            };
+            let (got, _) = render_svg(svg.as_bytes(), &opts).unwrap();
+            let mut want = Canvas::new(32, 32).unwrap();
+            let clip = Rect::new(0, 0, 32, 32);
+            for (contours, rule, color) in &layers {
+                let mask = polygon_mask(contours, *rule, clip, aa).unwrap();
+                want.fill_coverage(clip, &mask, *color, blend).unwrap();
+            }
+            assert!(got == want, "{aa:?} {blend:?}");
+            if blend == BlendSpace::Srgb {
+                // And in sRGB, the 8-bit per-pixel blend of the original renderer.
+                let mut old = Canvas::new(32, 32).unwrap();
+                for (contours, rule, color) in &layers {
+                    let mask = polygon_mask(contours, *rule, clip, aa).unwrap();
+                    for (i, &m) in mask.iter().enumerate() {
+                        let cov = (m.min(1.0) * 255.0).round() as u8;
+                        if cov > 0 {
+                            old.blend_pixel(Point::new(i as i32 % 32, i as i32 / 32), *color, cov);
+                        }
+                    }
+                }
+                assert!(got == old, "{aa:?} vs the per-pixel blend");
+            }
+        }
+    }
+}

@@ -1,11 +1,12 @@
-//! `scanray draw IN.svg -o OUT.png [--aa exact|ssaa4|none] [--width W]`: renders an SVG
+//! `scanray draw IN.svg -o OUT.png [--aa exact|ssaa4|none] [--width W] [--blend srgb|linear]`:
+//! renders an SVG
 //! with scanray's rasterizer (`scanray-svg`). Errors are one line (`IN:line:column: what`
 //! for syntax errors); the PNG is written atomically, so a failure leaves no output file.
 //! Skipped features (gradients, text, ...) are reported as warnings on stderr.
 
 use super::output::write_atomic;
 use super::CliError;
-use scanray_raster::Antialias;
+use scanray_raster::{Antialias, BlendSpace};
 use scanray_svg::{render_svg, SvgOptions};
 use std::path::PathBuf;
 
@@ -18,6 +19,15 @@ pub enum AaMode {
     Ssaa4,
     /// One sample per pixel, at its centre.
     None,
+}
+
+/// Blending spaces of `scanray draw`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BlendMode {
+    /// Blend on the stored sRGB values (browsers, resvg).
+    Srgb,
+    /// Blend in linear light (decode the sRGB curve, blend, encode).
+    Linear,
 }
 
 /// Arguments of `scanray draw`.
@@ -34,6 +44,9 @@ pub struct DrawArgs {
     /// Output width in pixels; the height keeps the SVG's aspect ratio.
     #[arg(long)]
     pub width: Option<u32>,
+    /// Where antialiased edges and translucent paint are blended.
+    #[arg(long, value_enum, default_value_t = BlendMode::Srgb)]
+    pub blend: BlendMode,
 }
 
 /// Runs `scanray draw`.
@@ -47,6 +60,10 @@ pub fn run(args: DrawArgs) -> Result<(), CliError> {
             AaMode::None => Antialias::None,
         },
         width: args.width,
+        blend: match args.blend {
+            BlendMode::Srgb => BlendSpace::Srgb,
+            BlendMode::Linear => BlendSpace::Linear,
+        },
         ..SvgOptions::default()
     };
     let (canvas, warnings) = render_svg(&data, &opts).map_err(|e| CliError(e.with_file(&name)))?;

@@ -11,7 +11,10 @@ Pillow and numpy with pip. Builds scanray in release mode with cargo.
 Each scanray scene is converted to POV-Ray SDL with the mapping of issue 4:
   k_a -> finish ambient, with global ambient_light = the scene's I_a
   k_d -> diffuse, brilliance 1;  k_s -> phong;  n -> phong_size;  k_r -> reflection
-  k_t, ior -> pigment transmit k_t with interior { ior }  (approximate: see docs/render.md)
+  k_t, ior -> pigment transmit k_t with interior { ior }, ambient and diffuse divided by
+              (1 - k_t) (POV-Ray scales them by it); for the image comparison only, an
+              opaque no_image no_reflection copy of each transmissive object makes it cast
+              the contract's full shadow
   assumed_gamma 1.0, antialiasing off, lights without fading (POV-Ray's default),
   max_trace_level = max_depth + 1 (POV counts the camera ray as level 1), adc_bailout 0.
 POV-Ray is left-handed, so every point and vector is mirrored in x (x -> -x); the
@@ -72,7 +75,7 @@ MATERIAL_DEFAULTS = dict(ambient=0.1, diffuse=0.6, specular=0.0, shininess=40.0,
                          reflect=0.0, transmit=0.0, ior=1.0)
 
 
-def to_pov(scene, width, height):
+def to_pov(scene, width, height, shadow_copies=False):
     cam = scene["camera"]
     img = scene["image"]
     world = scene.get("world", {})
@@ -88,12 +91,15 @@ def to_pov(scene, width, height):
     for name, m in scene.get("materials", {}).items():
         m = dict(MATERIAL_DEFAULTS, **m)
         c = [float(x) for x in m["color"]]
-        pigment = ("rgbt <%r, %r, %r, %r>" % (*c, m["transmit"])) if m["transmit"] else rgb(c)
+        kt = m["transmit"]
+        pigment = ("rgbt <%r, %r, %r, %r>" % (*c, kt)) if kt else rgb(c)
+        # POV-Ray scales a surface's own ambient and diffuse by (1 - transmit); undo that.
+        keep = 1.0 / (1.0 - kt) if 0 < kt < 1 else 1.0
         out.append("#declare M_%s = material { texture { pigment { %s } finish { ambient %r "
                    "diffuse %r brilliance 1 phong %r phong_size %r specular 0 reflection { %r } } } "
                    "interior { ior %r } }"
-                   % (name, pigment, m["ambient"], m["diffuse"], m["specular"], m["shininess"],
-                      m["reflect"], m["ior"]))
+                   % (name, pigment, m["ambient"] * keep, m["diffuse"] * keep, m["specular"],
+                      m["shininess"], m["reflect"], m["ior"]))
     # A directional light becomes a parallel light far up-stream of the scene.
     for l in scene.get("lights", []):
         if l["type"] == "point":
@@ -104,8 +110,17 @@ def to_pov(scene, width, height):
             far = [-x / n * 1e5 for x in d]
             out.append("light_source { %s color %s parallel point_at <0, 0, 0> }"
                        % (v(far), rgb(l["color"])))
+    # The contract's transmissive objects cast full shadows; POV-Ray's let light through.
+    # With shadow_copies, an opaque copy that only shadow rays see (no_image no_reflection)
+    # casts them. Timings use the scene without copies (less work for POV-Ray); the image
+    # comparison uses the copies, so it compares the same light transport.
+    transmissive = {n for n, m in scene.get("materials", {}).items() if m.get("transmit", 0)}
+    objects = []
     for o in scene.get("objects", []):
-        mat = "material { M_%s }" % o["material"]
+        objects.append((o, "material { M_%s }" % o["material"]))
+        if shadow_copies and o["material"] in transmissive:
+            objects.append((o, "pigment { rgb 0 } no_image no_reflection"))
+    for o, mat in objects:
         t = o["type"]
         if t == "sphere":
             out.append("sphere { %s, %r %s }" % (v(o["center"]), float(o["radius"]), mat))
@@ -215,6 +230,13 @@ def main():
                       % (name, w, h, label, tp[0], ts[0], tp[0] / ts[0], tp[1], ts[1],
                          tp[1] / max(ts[1], 1e-9)), flush=True)
                 if (w, h) == sizes[0] and threads == 1:
+                    if any(m.get("transmit", 0) for m in scene.get("materials", {}).values()):
+                        # re-render POV-Ray with the shadow copies for the comparison
+                        with open(pov, "w") as f:
+                            f.write(to_pov(scene, w, h, shadow_copies=True))
+                        wall(pov_cmd(pov, p_png, w, h, threads), 1)
+                        with open(pov, "w") as f:
+                            f.write(to_pov(scene, w, h))
                     diffs[name] = image_diff(p_png, s_png)
     print()
     print("| scene | mean abs diff (/255) | pixels > 8/255 |")

@@ -73,7 +73,7 @@
 //! assert_eq!(image.pixels.len(), 48);
 //! assert_eq!(image.get(0, 0), Some([0.0, 0.0, 0.0])); // background
 //! ```
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)] // allowed only in accel::simd, the one fenced SIMD module
 
 pub mod aabb;
 pub mod accel;

@@ -74,33 +74,44 @@ pub struct TravRay {
 
 impl TravRay {
     /// Precomputes; `None` for rays with non-finite or zero direction or non-finite origin.
+    #[inline(always)]
     pub fn new(ray: &Ray32) -> Option<Self> {
-        let ok = ray
-            .origin
-            .iter()
-            .chain(ray.dir.iter())
-            .all(|c| c.is_finite())
-            && ray.dir.iter().any(|&c| c != 0.0);
-        if !ok {
+        // Component by component (no iterator chains or array maps): keeps the per-ray
+        // setup in registers.
+        let [ox, oy, oz] = ray.origin;
+        let [dx, dy, dz] = ray.dir;
+        let finite = ox.is_finite()
+            & oy.is_finite()
+            & oz.is_finite()
+            & dx.is_finite()
+            & dy.is_finite()
+            & dz.is_finite();
+        if !finite || (dx == 0.0 && dy == 0.0 && dz == 0.0) {
             return None;
         }
-        let idir = ray.dir.map(|d| {
-            let r = 1.0 / d;
-            if r.is_finite() {
-                r
-            } else if d.is_sign_negative() {
-                -f32::MAX
-            } else {
-                f32::MAX
-            }
-        });
-        let near = [0, 1, 2].map(|a| if idir[a] < 0.0 { a + 3 } else { a });
+        let idir = [inv_clamped(dx), inv_clamped(dy), inv_clamped(dz)];
+        let near = [
+            if idir[0] < 0.0 { 3 } else { 0 },
+            if idir[1] < 0.0 { 4 } else { 1 },
+            if idir[2] < 0.0 { 5 } else { 2 },
+        ];
         Some(Self {
             org: ray.origin,
             idir,
             near,
-            far: near.map(|p| (p + 3) % 6),
+            far: [(near[0] + 3) % 6, (near[1] + 3) % 6, (near[2] + 3) % 6],
         })
+    }
+}
+
+/// `1/d`, clamped to ±`f32::MAX` (sign of `d`) where it overflows, so `0·(1/d)` is never NaN.
+#[inline(always)]
+fn inv_clamped(d: f32) -> f32 {
+    let r = 1.0 / d;
+    if r.is_finite() {
+        r
+    } else {
+        f32::MAX.copysign(d)
     }
 }
 

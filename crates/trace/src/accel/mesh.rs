@@ -1,20 +1,27 @@
 //! [`Accel`]: the triangle-mesh ray query engine.
 //!
 //! Build: primitive boxes (in parallel) → binned SAH binary tree ([`super::build`]) →
-//! collapse to the four-wide BVH ([`super::bvh4`]), triangles copied into traversal-order
-//! [`super::triangle::Tri4`] packets. Queries: closest hit ([`Accel::intersect1`]) and
+//! collapse to the eight-wide BVH ([`super::bvh8`]), triangles copied into traversal-order
+//! [`super::triangle::Tri4`] packets. Queries use AVX2 node tests when the CPU has them
+//! (runtime-detected, [`super::simd::intersect8`]) and the scalar fallback otherwise. Queries: closest hit ([`Accel::intersect1`]) and
 //! any hit ([`Accel::occluded1`]), and their batch forms over slices of rays, serial or on
 //! rayon's pool. Each ray is traced independently, so batch results are identical for
 //! every thread count.
 
 use super::binary::BinaryBvh;
 use super::build::{build, tree_stats, Box3, BuildParams, PrimRef, TreeStats};
-use super::bvh4::{leaf_range, Bvh4, LEAF, STACK};
-use super::simd::Scalar4;
+use super::bvh4::{leaf_range, LEAF};
+use super::bvh8::{Bvh8, STACK8 as STACK, WIDTH};
+use super::simd::{intersect8, intersect8_stream, occluded8, occluded8_stream, Scalar4, Scalar8};
 use super::{Hit32, Ray32};
-use glam::{Vec3A, Vec4};
+use glam::Vec3A;
 use rayon::prelude::*;
 use std::fmt;
+
+/// Rays per parallel work item.
+const CHUNK: usize = 512;
+/// Rays per coherence decision (see [`Accel::trace_chunk`]).
+const GROUP: usize = 64;
 
 /// Why a mesh cannot be built.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -70,9 +77,9 @@ pub struct AccelStats {
     pub triangles: usize,
     /// The binary SAH tree.
     pub binary: TreeStats,
-    /// Four-wide nodes.
+    /// Eight-wide nodes.
     pub wide_nodes: usize,
-    /// Four-wide leaves.
+    /// Eight-wide leaves.
     pub wide_leaves: usize,
     /// Triangle packets.
     pub packets: usize,
@@ -93,7 +100,7 @@ impl fmt::Display for AccelStats {
         )?;
         write!(
             f,
-            "BVH4: {} nodes, {} leaves, {} packets ({:.2} triangles each), SAH cost {:.3}",
+            "BVH8: {} nodes, {} leaves, {} packets ({:.2} triangles each), SAH cost {:.3}",
             self.wide_nodes, self.wide_leaves, self.packets, self.packet_fill, self.wide_sah_cost
         )
     }
@@ -102,7 +109,7 @@ impl fmt::Display for AccelStats {
 /// A triangle mesh with its BVH, ready for ray queries.
 #[derive(Debug, Clone, Default)]
 pub struct Accel {
-    wide: Bvh4,
+    wide: Bvh8,
     binary: Option<BinaryBvh>,
     bounds: Option<Box3>,
     stats: Option<AccelStats>,
@@ -165,7 +172,7 @@ impl Accel {
             let id = tree.order[k];
             (corners(id as usize), id)
         };
-        let wide = Bvh4::collapse(root, &tri);
+        let wide = Bvh8::collapse(root, &tri);
         let binary = opts
             .keep_binary
             .then(|| BinaryBvh::flatten(root, tree.order.len(), &tri));
@@ -192,7 +199,7 @@ impl Accel {
             let root_area = area(rb.min.to_array(), rb.max.to_array()).max(f64::MIN_POSITIVE);
             let mut cost = if wide.nodes.is_empty() { 0.0 } else { 1.0 };
             for n in &wide.nodes {
-                for lane in 0..4 {
+                for lane in 0..WIDTH {
                     let r = n.child[lane];
                     if n.b[0][lane] > n.b[3][lane] {
                         continue;
@@ -237,12 +244,25 @@ impl Accel {
     /// Closest hit of one ray (SIMD node and triangle tests).
     #[inline]
     pub fn intersect1(&self, ray: &Ray32) -> Hit32 {
-        self.wide.intersect::<Vec4>(ray)
+        let mut out = [Hit32::MISS];
+        intersect8(
+            &self.wide,
+            std::slice::from_ref(ray),
+            &mut out,
+            &mut Vec::with_capacity(STACK),
+        );
+        out[0]
     }
 
     /// Closest hit of one ray through the scalar fallback of the same wide traversal.
     pub fn intersect1_scalar(&self, ray: &Ray32) -> Hit32 {
-        self.wide.intersect::<Scalar4>(ray)
+        self.wide
+            .intersect_with::<Scalar8, Scalar4>(ray, &mut Vec::with_capacity(STACK))
+    }
+
+    /// True when queries use the AVX2 node tests on this CPU (else the scalar fallback).
+    pub fn uses_avx2() -> bool {
+        super::simd::has_avx2()
     }
 
     /// Closest hit through the binary BVH (`None` unless built with `keep_binary`).
@@ -258,50 +278,113 @@ impl Accel {
     /// True when the ray hits any triangle in `(t_min, t_max)`.
     #[inline]
     pub fn occluded1(&self, ray: &Ray32) -> bool {
-        self.wide.occluded::<Vec4>(ray)
+        let mut out = [false];
+        occluded8(
+            &self.wide,
+            std::slice::from_ref(ray),
+            &mut out,
+            &mut Vec::with_capacity(STACK),
+        );
+        out[0]
     }
 
     /// [`Accel::occluded1`] through the scalar fallback.
     pub fn occluded1_scalar(&self, ray: &Ray32) -> bool {
-        self.wide.occluded::<Scalar4>(ray)
+        self.wide
+            .occluded_with::<Scalar8, Scalar4>(ray, &mut Vec::with_capacity(STACK))
+    }
+
+    /// True when the rays of a group are coherent: every direction within about 8° of the
+    /// first one (`d·d₀ ≥ 0.99·|d|·|d₀|`). Such groups (camera rays, shadow rays of
+    /// neighbouring pixels toward one light) mostly revisit cached nodes and are traced one
+    /// ray at a time; the others are traced [`super::bvh8::IN_FLIGHT`] rays interleaved, so
+    /// their cache misses overlap (Embree leaves this choice to the caller through its
+    /// coherent/incoherent query flags; here it is made from the rays). Both ways give
+    /// identical results; only the speed differs.
+    fn coherent(rays: &[Ray32]) -> bool {
+        let Some(first) = rays.first() else {
+            return true;
+        };
+        let d0 = Vec3A::from(first.dir).normalize_or_zero();
+        rays.iter().all(|r| {
+            let d = Vec3A::from(r.dir);
+            d.dot(d0) >= 0.99 * d.length()
+        })
+    }
+
+    /// Splits `0..n` into maximal runs of groups of [`GROUP`] rays with the same
+    /// [`Accel::coherent`] verdict: `(start, end, coherent)`.
+    fn runs(&self, rays: &[Ray32]) -> Vec<(usize, usize, bool)> {
+        let mut runs: Vec<(usize, usize, bool)> = Vec::new();
+        for (g, r) in rays.chunks(GROUP).enumerate() {
+            let (start, end, c) = (g * GROUP, g * GROUP + r.len(), Self::coherent(r));
+            match runs.last_mut() {
+                Some(last) if last.2 == c => last.1 = end,
+                _ => runs.push((start, end, c)),
+            }
+        }
+        runs
+    }
+
+    /// Closest hits of `rays` into `out`: coherent runs one ray at a time, the others
+    /// interleaved ([`Accel::coherent`]).
+    fn intersect_chunk(&self, rays: &[Ray32], out: &mut [Hit32], st: &mut Vec<(u32, f32)>) {
+        for (a, b, coherent) in self.runs(rays) {
+            if coherent {
+                intersect8(&self.wide, &rays[a..b], &mut out[a..b], st);
+            } else {
+                intersect8_stream(&self.wide, &rays[a..b], &mut out[a..b]);
+            }
+        }
+    }
+
+    /// Occlusion of `rays` into `out` (see [`Accel::intersect_chunk`]).
+    fn occluded_chunk(&self, rays: &[Ray32], out: &mut [bool], st: &mut Vec<u32>) {
+        for (a, b, coherent) in self.runs(rays) {
+            if coherent {
+                occluded8(&self.wide, &rays[a..b], &mut out[a..b], st);
+            } else {
+                occluded8_stream(&self.wide, &rays[a..b], &mut out[a..b]);
+            }
+        }
     }
 
     /// Closest hits of a batch, on the current rayon pool (all its threads).
     pub fn intersect(&self, rays: &[Ray32]) -> Vec<Hit32> {
-        rays.par_iter()
-            .with_min_len(512)
-            .map_init(
+        let mut out = vec![Hit32::MISS; rays.len()];
+        out.par_chunks_mut(CHUNK)
+            .zip(rays.par_chunks(CHUNK))
+            .for_each_init(
                 || Vec::with_capacity(STACK),
-                |st, r| self.wide.intersect_with::<Vec4>(r, st),
-            )
-            .collect()
+                |st, (o, r)| self.intersect_chunk(r, o, st),
+            );
+        out
     }
 
     /// Occlusion of a batch, on the current rayon pool.
     pub fn occluded(&self, rays: &[Ray32]) -> Vec<bool> {
-        rays.par_iter()
-            .with_min_len(512)
-            .map_init(
+        let mut out = vec![false; rays.len()];
+        out.par_chunks_mut(CHUNK)
+            .zip(rays.par_chunks(CHUNK))
+            .for_each_init(
                 || Vec::with_capacity(STACK),
-                |st, r| self.wide.occluded_with::<Vec4>(r, st),
-            )
-            .collect()
+                |st, (o, r)| self.occluded_chunk(r, o, st),
+            );
+        out
     }
 
     /// Closest hits of a batch on the calling thread.
     pub fn intersect_serial(&self, rays: &[Ray32]) -> Vec<Hit32> {
-        let mut st = Vec::with_capacity(STACK);
-        rays.iter()
-            .map(|r| self.wide.intersect_with::<Vec4>(r, &mut st))
-            .collect()
+        let mut out = vec![Hit32::MISS; rays.len()];
+        self.intersect_chunk(rays, &mut out, &mut Vec::with_capacity(STACK));
+        out
     }
 
     /// Occlusion of a batch on the calling thread.
     pub fn occluded_serial(&self, rays: &[Ray32]) -> Vec<bool> {
-        let mut st = Vec::with_capacity(STACK);
-        rays.iter()
-            .map(|r| self.wide.occluded_with::<Vec4>(r, &mut st))
-            .collect()
+        let mut out = vec![false; rays.len()];
+        self.occluded_chunk(rays, &mut out, &mut Vec::with_capacity(STACK));
+        out
     }
 
     /// Closest hits on a pool of `threads` threads (1 = the calling thread).

@@ -1,15 +1,27 @@
-//! Four-lane f32 arithmetic behind one trait, [`Lanes`], with two backends:
-//! - [`glam::Vec4`]: SSE2 on x86_64 (NEON on aarch64, scalar elsewhere) — the fast path;
-//! - [`Scalar4`]: plain `[f32; 4]` loops — the reference the SIMD path is tested against.
+//! Lane arithmetic behind two traits, with a fast backend and a scalar reference each:
+//! - [`Lanes`] (four f32 lanes, triangle packets): [`glam::Vec4`] (SSE2 on x86_64, NEON on
+//!   aarch64) and [`Scalar4`] (plain `[f32; 4]` loops);
+//! - [`Lanes8`] (eight f32 lanes, BVH8 node tests): a private AVX2 backend on x86_64 CPUs
+//!   that have it (runtime-detected with `is_x86_feature_detected!`) and [`Scalar8`]
+//!   (plain `[f32; 8]` loops) everywhere else.
 //!
-//! Every traversal and leaf kernel is generic over [`Lanes`], so both backends run the very
-//! same algorithm; tests assert bit-identical results. All operations are IEEE single
-//! precision without fused multiply-add, so the backends agree exactly. No `unsafe` is
-//! needed: glam wraps the intrinsics.
+//! Every traversal and leaf kernel is generic over these traits, so all backends run the
+//! very same algorithm; tests assert bit-identical results (`Accel::intersect1` against
+//! `Accel::intersect1_scalar`). All operations are IEEE single precision without fused
+//! multiply-add, and `min`/`max` follow SSE's rule (`a < b ? a : b`), so backends agree
+//! exactly.
+//!
+//! This is the crate's one fenced `unsafe` module: the AVX2 backend calls `core::arch`
+//! intrinsics. Soundness: the `Avx8` type is private to this module, and it is only used
+//! inside `#[target_feature(enable = "avx2")]` functions that are only called after
+//! `is_x86_feature_detected!("avx2")` returned true ([`intersect8`], [`occluded8`]).
 //!
 //! Invariant: kernels never feed NaN to `min`/`max` (SSE's `minps` is not symmetric in NaN),
 //! which the callers guarantee by clamping inverse directions to finite values.
+#![allow(unsafe_code)]
 
+use super::bvh8::Bvh8;
+use super::{Hit32, Ray32};
 use glam::Vec4;
 
 /// Four f32 lanes.
@@ -177,4 +189,272 @@ impl Lanes for Scalar4 {
     fn eq(self, o: Self) -> u32 {
         self.mask(o, |a, b| a == b)
     }
+}
+
+/// Eight f32 lanes (the node test's operations only).
+pub trait Lanes8: Copy {
+    /// All lanes `x`.
+    fn splat(x: f32) -> Self;
+    /// From an array.
+    fn load(a: &[f32; 8]) -> Self;
+    /// To an array.
+    fn store(self) -> [f32; 8];
+    /// Lane-wise difference.
+    fn sub(self, o: Self) -> Self;
+    /// Lane-wise product.
+    fn mul(self, o: Self) -> Self;
+    /// Lane-wise minimum, `a < b ? a : b` (inputs never NaN).
+    fn min(self, o: Self) -> Self;
+    /// Lane-wise maximum, `a > b ? a : b` (inputs never NaN).
+    fn max(self, o: Self) -> Self;
+    /// Bit `i` set when lane `i` has `self <= o`.
+    fn le(self, o: Self) -> u32;
+}
+
+/// The scalar reference backend for eight lanes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scalar8(pub [f32; 8]);
+
+impl Scalar8 {
+    #[inline(always)]
+    fn zip(self, o: Self, f: impl Fn(f32, f32) -> f32) -> Self {
+        let mut r = [0f32; 8];
+        for (i, x) in r.iter_mut().enumerate() {
+            *x = f(self.0[i], o.0[i]);
+        }
+        Scalar8(r)
+    }
+}
+
+impl Lanes8 for Scalar8 {
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Scalar8([x; 8])
+    }
+    #[inline(always)]
+    fn load(a: &[f32; 8]) -> Self {
+        Scalar8(*a)
+    }
+    #[inline(always)]
+    fn store(self) -> [f32; 8] {
+        self.0
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self.zip(o, |a, b| a - b)
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        self.zip(o, |a, b| a * b)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        self.zip(o, |a, b| if a < b { a } else { b })
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        self.zip(o, |a, b| if a > b { a } else { b })
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> u32 {
+        (0..8).fold(0, |m, i| m | (u32::from(self.0[i] <= o.0[i]) << i))
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    //! The AVX2 backend. Private: only reachable through the detected entry points below.
+    use super::{Bvh8, Hit32, Lanes8, Ray32};
+    use core::arch::x86_64::*;
+    use glam::Vec4;
+
+    /// Eight lanes in a `__m256`. Its methods must only run on a CPU with AVX (they are
+    /// only inlined into the `#[target_feature(enable = "avx2")]` functions of this module).
+    #[derive(Clone, Copy)]
+    pub(super) struct Avx8(__m256);
+
+    impl Lanes8 for Avx8 {
+        #[inline(always)]
+        fn splat(x: f32) -> Self {
+            // SAFETY: only executed where AVX is available (module invariant).
+            Avx8(unsafe { _mm256_set1_ps(x) })
+        }
+        #[inline(always)]
+        fn load(a: &[f32; 8]) -> Self {
+            // SAFETY: AVX available; `a` is 8 readable f32s (unaligned load).
+            Avx8(unsafe { _mm256_loadu_ps(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn store(self) -> [f32; 8] {
+            let mut a = [0f32; 8];
+            // SAFETY: AVX available; `a` is 8 writable f32s (unaligned store).
+            unsafe { _mm256_storeu_ps(a.as_mut_ptr(), self.0) };
+            a
+        }
+        #[inline(always)]
+        fn sub(self, o: Self) -> Self {
+            // SAFETY: AVX available.
+            Avx8(unsafe { _mm256_sub_ps(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            // SAFETY: AVX available.
+            Avx8(unsafe { _mm256_mul_ps(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn min(self, o: Self) -> Self {
+            // SAFETY: AVX available. vminps returns the second operand unless a < b.
+            Avx8(unsafe { _mm256_min_ps(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn max(self, o: Self) -> Self {
+            // SAFETY: AVX available. vmaxps returns the second operand unless a > b.
+            Avx8(unsafe { _mm256_max_ps(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn le(self, o: Self) -> u32 {
+            // SAFETY: AVX available.
+            unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(self.0, o.0)) as u32 }
+        }
+    }
+
+    /// Closest hits with AVX2 node tests.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn intersect(
+        bvh: &Bvh8,
+        rays: &[Ray32],
+        out: &mut [Hit32],
+        stack: &mut Vec<(u32, f32)>,
+    ) {
+        for (r, o) in rays.iter().zip(out.iter_mut()) {
+            *o = bvh.intersect_with::<Avx8, Vec4>(r, stack);
+        }
+    }
+
+    /// Closest hits of a batch with AVX2 node tests, several rays in flight.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn intersect_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32]) {
+        bvh.intersect_stream::<Avx8, Vec4>(rays, out);
+    }
+
+    /// Any-hit queries of a batch with AVX2 node tests, several rays in flight.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn occluded_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [bool]) {
+        bvh.occluded_stream::<Avx8, Vec4>(rays, out);
+    }
+
+    /// Any-hit queries with AVX2 node tests.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn occluded(
+        bvh: &Bvh8,
+        rays: &[Ray32],
+        out: &mut [bool],
+        stack: &mut Vec<u32>,
+    ) {
+        for (r, o) in rays.iter().zip(out.iter_mut()) {
+            *o = bvh.occluded_with::<Avx8, Vec4>(r, stack);
+        }
+    }
+}
+
+/// True when the fast 8-lane backend (AVX2) is used on this CPU.
+#[inline]
+pub fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Closest hits of `rays` into `out` (same length), with the fastest node backend the CPU
+/// supports (AVX2, else [`Scalar8`]) and [`Vec4`] triangle packets.
+#[inline]
+pub fn intersect8(bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32], stack: &mut Vec<(u32, f32)>) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: AVX2 was detected on this CPU.
+        unsafe { avx::intersect(bvh, rays, out, stack) };
+        return;
+    }
+    for (r, o) in rays.iter().zip(out.iter_mut()) {
+        *o = bvh.intersect_with::<Scalar8, Vec4>(r, stack);
+    }
+}
+
+/// Any-hit queries of `rays` into `out`, with the fastest node backend (see [`intersect8`]).
+#[inline]
+pub fn occluded8(bvh: &Bvh8, rays: &[Ray32], out: &mut [bool], stack: &mut Vec<u32>) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: AVX2 was detected on this CPU.
+        unsafe { avx::occluded(bvh, rays, out, stack) };
+        return;
+    }
+    for (r, o) in rays.iter().zip(out.iter_mut()) {
+        *o = bvh.occluded_with::<Scalar8, Vec4>(r, stack);
+    }
+}
+
+/// Hints the CPU to start loading the cache lines of `x` (up to `bytes` bytes from its
+/// start) into L1; no effect on results, a no-op off x86_64.
+#[inline(always)]
+pub fn prefetch<T>(x: &T, bytes: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = (x as *const T).cast::<i8>();
+        let mut off = 0;
+        while off < bytes {
+            // SAFETY: a prefetch never faults and has no architectural effect; SSE (which
+            // provides it) is part of the x86_64 baseline. `wrapping_add` never dereferences.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(off)) };
+            off += 64;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (x, bytes);
+    }
+}
+
+/// Closest hits of a batch (`out.len() == rays.len()`), tracing several rays interleaved
+/// ([`Bvh8::intersect_stream`]) with the fastest node backend; results are identical to
+/// [`intersect8`]'s.
+#[inline]
+pub fn intersect8_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32]) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: AVX2 was detected on this CPU.
+        unsafe { avx::intersect_stream(bvh, rays, out) };
+        return;
+    }
+    bvh.intersect_stream::<Scalar8, Vec4>(rays, out);
+}
+
+/// Any-hit queries of a batch, several rays interleaved (see [`intersect8_stream`]).
+#[inline]
+pub fn occluded8_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [bool]) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: AVX2 was detected on this CPU.
+        unsafe { avx::occluded_stream(bvh, rays, out) };
+        return;
+    }
+    bvh.occluded_stream::<Scalar8, Vec4>(rays, out);
 }

@@ -19,6 +19,8 @@ use super::simd::Lanes;
 pub struct RayPre {
     /// Origin.
     pub org: [f32; 3],
+    /// The origin permuted: `(org[kx], org[ky], org[kz])`.
+    pub ok: [f32; 3],
     /// Axis permutation: `kz` is the largest |dir| component.
     pub k: [usize; 3],
     /// Shear `(dir[kx]/dir[kz], dir[ky]/dir[kz], 1/dir[kz])`.
@@ -27,24 +29,29 @@ pub struct RayPre {
 
 impl RayPre {
     /// Precomputes for a ray with a finite, non-zero direction.
+    #[inline(always)]
     pub fn new(org: [f32; 3], dir: [f32; 3]) -> Self {
-        let a = dir.map(f32::abs);
-        let kz = if a[0] >= a[1] && a[0] >= a[2] {
+        // Component by component (no array maps): keeps the per-ray setup in registers.
+        let [dx, dy, dz] = dir;
+        let (ax, ay, az) = (dx.abs(), dy.abs(), dz.abs());
+        let kz = if ax >= ay && ax >= az {
             0
-        } else if a[1] >= a[2] {
+        } else if ay >= az {
             1
         } else {
             2
         };
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
+        let mut kx = if kz == 2 { 0 } else { kz + 1 };
+        let mut ky = if kx == 2 { 0 } else { kx + 1 };
         if dir[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
+        let dkz = dir[kz];
         Self {
             org,
+            ok: [org[kx], org[ky], org[kz]],
             k: [kx, ky, kz],
-            s: [dir[kx] / dir[kz], dir[ky] / dir[kz], 1.0 / dir[kz]],
+            s: [dir[kx] / dkz, dir[ky] / dkz, 1.0 / dkz],
         }
     }
 
@@ -52,10 +59,10 @@ impl RayPre {
     #[inline(always)]
     fn project(&self, p: [f32; 3]) -> [f32; 3] {
         let [kx, ky, kz] = self.k;
-        let z = p[kz] - self.org[kz];
+        let z = p[kz] - self.ok[2];
         [
-            (p[kx] - self.org[kx]) - self.s[0] * z,
-            (p[ky] - self.org[ky]) - self.s[1] * z,
+            (p[kx] - self.ok[0]) - self.s[0] * z,
+            (p[ky] - self.ok[1]) - self.s[1] * z,
             z,
         ]
     }
@@ -173,9 +180,9 @@ impl Tri4 {
     ) -> (u32, [f32; 4], [f32; 4], [f32; 4]) {
         let [kx, ky, kz] = pre.k;
         let (ox, oy, oz) = (
-            L::splat(pre.org[kx]),
-            L::splat(pre.org[ky]),
-            L::splat(pre.org[kz]),
+            L::splat(pre.ok[0]),
+            L::splat(pre.ok[1]),
+            L::splat(pre.ok[2]),
         );
         let (sx, sy, sz) = (L::splat(pre.s[0]), L::splat(pre.s[1]), L::splat(pre.s[2]));
         let proj = |vi: usize| {

@@ -54,6 +54,9 @@ fuzz_target!(|data: &[u8]| {
     };
     let mut path = Path::new();
     let mut any_bad = !width.is_finite();
+    // An upper bound on the path length (the control polygon's length, jumps included).
+    let mut length = 0.0f64;
+    let mut last = [0.0f64; 2];
     while let Some(op) = b.u8() {
         let pts: Option<Vec<[f64; 2]>> = match op % 5 {
             0 => b.point().map(|p| {
@@ -83,6 +86,20 @@ fuzz_target!(|data: &[u8]| {
         };
         let Some(pts) = pts else { break };
         any_bad |= pts.iter().any(|p| !p[0].is_finite() || !p[1].is_finite());
+        for p in &pts {
+            length += (p[0] - last[0]).hypot(p[1] - last[1]);
+            last = *p;
+        }
+    }
+    // A period far shorter than the path gives millions of dashes: valid (the dasher caps
+    // them at MAX_DASHES with an error) but seconds per input under ASan, which starved the
+    // run (2 inputs/s). Keep the dash count of an input below 20 000.
+    if let Some(d) = &dash {
+        let period: f64 =
+            d.array.iter().sum::<f64>() * if d.array.len() % 2 == 1 { 2.0 } else { 1.0 };
+        if period > 0.0 && length.is_finite() && length / period > 20_000.0 {
+            return;
+        }
     }
     let stroke = Stroke {
         width: width.abs().min(200.0),

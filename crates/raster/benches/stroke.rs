@@ -1,8 +1,9 @@
 //! Strokes: scanray against tiny-skia 0.11 in the same criterion group and run. A random
 //! 10-vertex polyline inside 256×256, width 3, miter joins (limit 4), butt caps, painted
 //! opaque into a 256×256 RGBA8 buffer, antialiased and aliased. scanray's time includes
-//! building the outline (`Stroke::outline`), scan conversion (`polygon_coverage` over the
-//! bounding box, or `polygon_spans`) and blending; tiny-skia's is `Pixmap::stroke_path`.
+//! building the outline (`Stroke::outline`), scan conversion and blending through a reused
+//! `PolygonPainter` (exact-area runs, or aliased spans); tiny-skia's is
+//! `Pixmap::stroke_path`.
 //! tiny-skia's pixel (0,0) covers [0,1]², so it gets every coordinate plus ½. Run:
 //! `cargo bench -p scanray-raster --bench stroke -- --warm-up-time 1 --measurement-time 3`
 
@@ -12,48 +13,36 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use scanray_raster::{
-    polygon_coverage, polygon_spans, Canvas, FillRule, LineCap, LineJoin, Path, Point, Rect, Rgba8,
-    Stroke,
+    Antialias, BlendSpace, Canvas, FillRule, LineCap, LineJoin, Path, PolygonPainter, Rgba8, Stroke,
 };
 use std::hint::black_box;
 
 const W: u32 = 256;
 const COLOR: Rgba8 = Rgba8::rgb(30, 120, 220);
 
-fn bbox(contours: &[Vec<[f64; 2]>]) -> Rect {
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for p in contours.iter().flatten() {
-        x0 = x0.min(p[0]);
-        y0 = y0.min(p[1]);
-        x1 = x1.max(p[0]);
-        y1 = y1.max(p[1]);
-    }
-    Rect::new(
-        (x0 - 0.5).floor() as i32,
-        (y0 - 0.5).floor() as i32,
-        (x1 + 0.5).ceil() as i32 + 1,
-        (y1 + 0.5).ceil() as i32 + 1,
-    )
-}
-
-fn paint_scanray(canvas: &mut Canvas, path: &Path, stroke: &Stroke, aa: bool) {
+fn paint_scanray(
+    painter: &mut PolygonPainter,
+    canvas: &mut Canvas,
+    path: &Path,
+    stroke: &Stroke,
+    aa: bool,
+) {
     let outline = stroke.outline(path, 0.1).unwrap();
-    let clip = bbox(&outline).intersect(&canvas.bounds());
-    if aa {
-        let cov = polygon_coverage(&outline, FillRule::NonZero, clip).unwrap();
-        let w = clip.width() as usize;
-        for (i, &c) in cov.iter().enumerate() {
-            let c = (c * 255.0).round() as u8;
-            if c > 0 {
-                let p = Point::new(clip.x0 + (i % w) as i32, clip.y0 + (i / w) as i32);
-                canvas.blend_pixel(p, COLOR, c);
-            }
-        }
+    let mode = if aa {
+        Antialias::Exact
     } else {
-        for s in polygon_spans(&outline, FillRule::NonZero, clip).unwrap() {
-            canvas.fill_span(s.y, s.x0, s.x1, COLOR);
-        }
-    }
+        Antialias::None
+    };
+    painter
+        .fill(
+            canvas,
+            &outline,
+            FillRule::NonZero,
+            COLOR,
+            mode,
+            BlendSpace::Srgb,
+        )
+        .unwrap();
 }
 
 fn strokes(c: &mut Criterion) {
@@ -90,8 +79,9 @@ fn strokes(c: &mut Criterion) {
     for aa in [true, false] {
         let label = if aa { "aa" } else { "aliased" };
         let mut canvas = Canvas::new(W, W).unwrap();
+        let mut painter = PolygonPainter::new();
         g.bench_function(BenchmarkId::new("scanray", label), |b| {
-            b.iter(|| paint_scanray(&mut canvas, black_box(&path), &stroke, aa))
+            b.iter(|| paint_scanray(&mut painter, &mut canvas, black_box(&path), &stroke, aa))
         });
         let mut pixmap = tiny_skia::Pixmap::new(W, W).unwrap();
         let mut paint = tiny_skia::Paint::default();

@@ -92,14 +92,18 @@ impl ActiveEdgeList {
     /// Removes the edges whose last scanline is `y` and steps the rest to `y + 1`.
     #[inline]
     pub fn retire_and_step(&mut self, y: i64) {
-        self.edges.retain_mut(|e| {
-            if e.last <= y {
-                false
-            } else {
-                e.step();
-                true
+        // `retain_mut` by hand: one pass, no per-element closure bookkeeping.
+        let e = &mut self.edges;
+        let mut k = 0;
+        for i in 0..e.len() {
+            let mut cur = e[i];
+            if cur.last > y {
+                cur.step();
+                e[k] = cur;
+                k += 1;
             }
-        });
+        }
+        e.truncate(k);
     }
 }
 
@@ -223,7 +227,10 @@ impl ScanlineFiller {
             if added || ael.edges.len() > 1 {
                 ael.sort();
             }
-            emit_row(&ael.edges, rule, y as i32, cx0, cx1, &mut emit);
+            match rule {
+                FillRule::NonZero => emit_row::<false>(&ael.edges, y as i32, cx0, cx1, &mut emit),
+                FillRule::EvenOdd => emit_row::<true>(&ael.edges, y as i32, cx0, cx1, &mut emit),
+            }
             ael.retire_and_step(y);
         }
         Ok(())
@@ -242,11 +249,10 @@ impl ScanlineFiller {
 }
 
 /// Walks one sorted scanline of active edges and emits its maximal inside runs, clipped to
-/// `[cx0, cx1)`.
+/// `[cx0, cx1)`. `EVEN_ODD` selects the fill rule at compile time.
 #[inline]
-fn emit_row(
+fn emit_row<const EVEN_ODD: bool>(
     edges: &[ActiveEdge],
-    rule: FillRule,
     y: i32,
     cx0: i64,
     cx1: i64,
@@ -263,7 +269,7 @@ fn emit_row(
             wind += edges[i].winding as i64;
             i += 1;
         }
-        let now = rule.is_inside(wind);
+        let now = if EVEN_ODD { wind & 1 != 0 } else { wind != 0 };
         if now != inside {
             if now {
                 start = x;

@@ -58,6 +58,29 @@ impl Dash {
             return Ok(lines.to_vec());
         }
         let n = pattern.len();
+        // Fail fast when the dash count is certain to exceed the cap: each full period of
+        // the path makes n/2 dashes. Without this a hostile path (1e300 long) generated
+        // MAX_DASHES dashes before failing (0.8 s in release, minutes under the fuzzer).
+        let path_len: f64 = lines
+            .iter()
+            .map(|l| {
+                let open: f64 = l
+                    .points
+                    .windows(2)
+                    .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+                    .sum();
+                match (l.closed, l.points.first(), l.points.last()) {
+                    (true, Some(a), Some(b)) => open + (b[0] - a[0]).hypot(b[1] - a[1]),
+                    _ => open,
+                }
+            })
+            .sum();
+        let full_periods = (path_len / total).floor();
+        if !(full_periods * (n / 2) as f64 <= MAX_DASHES as f64) {
+            return Err(RasterError::OutOfRange(format!(
+                "dashing produces more than {MAX_DASHES} dashes"
+            )));
+        }
         let mut out: Vec<Polyline> = Vec::new();
         for l in lines {
             if l.points.is_empty() {
@@ -184,6 +207,30 @@ mod tests {
             r -= take;
         }
         m
+    }
+
+    #[test]
+    fn hostile_dash_counts_fail_before_dashing() {
+        // The stroke fuzzer's slow unit: a path through 1e300-sized coordinates with a
+        // 180-unit dash. It must be an OutOfRange error, as must an infinite path length.
+        // (That it is now decided from the path length before any dash is made, in
+        // microseconds instead of 0.8 s, is not asserted: no timing in tests.)
+        let d = Dash::new(vec![179.78125], 5.25);
+        for far in [5e300, f64::MAX] {
+            let lines = [Polyline {
+                points: vec![[0.0, 0.0], [far, -far], [3.0, 4.0]],
+                closed: true,
+            }];
+            assert!(matches!(d.apply(&lines), Err(RasterError::OutOfRange(_))));
+        }
+        // Just below the cap still dashes: (MAX_DASHES − 1) periods of [1, 1].
+        let d = Dash::new(vec![1.0, 1.0], 0.0);
+        let l = 2.0 * (MAX_DASHES - 1) as f64;
+        let lines = [Polyline {
+            points: vec![[0.0, 0.0], [l, 0.0]],
+            closed: false,
+        }];
+        assert_eq!(d.apply(&lines).unwrap().len(), MAX_DASHES - 1);
     }
 
     #[test]

@@ -76,7 +76,8 @@ impl Dash {
             })
             .sum();
         let full_periods = (path_len / total).floor();
-        if !(full_periods * (n / 2) as f64 <= MAX_DASHES as f64) {
+        let certain = full_periods * (n / 2) as f64;
+        if certain.is_nan() || certain > MAX_DASHES as f64 {
             return Err(RasterError::OutOfRange(format!(
                 "dashing produces more than {MAX_DASHES} dashes"
             )));

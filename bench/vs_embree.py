@@ -17,6 +17,16 @@ sched_setaffinity / taskset, so like is compared with like) and on all threads, 
 time. embreex calls rtcIntersect1 in a loop on the calling thread, so its queries run on one
 thread whatever the core count (its build uses TBB's worker threads: measured both pinned
 and unpinned). scanray's times are the ones it prints itself (I/O excluded).
+
+Timing, fair to both sides: Embree's time is its cheapest query that still finds the
+closest hit (`query="INTERSECT"`, which returns only primID; `output=1` builds six output
+arrays and costs up to 30% more per ray, so its results are taken from a separate, untimed
+call) or `query="OCCLUDED"`; it includes embreex's per-ray Python-to-C loop, which cannot
+be avoided through embreex. scanray's time is the library's batch call inside `scanray
+rays` (rays already in memory, hits not yet formatted). The repetitions of the two engines
+are interleaved (Embree, scanray, Embree, ...) so that load changes on a shared machine hit
+both alike; the best of REPEATS is kept for each. The load average is printed at the start
+and the end of the run.
 """
 import importlib
 import os
@@ -115,19 +125,19 @@ def embree_build(verts, faces):
     return scene, time.perf_counter() - t0
 
 
-def embree_trace(scene, o, d, occluded):
-    best, out = float("inf"), None
-    for _ in range(REPEATS):
-        t0 = time.perf_counter()
-        if occluded:
-            out = scene.run(o, d, query="OCCLUDED")
-        else:
-            out = scene.run(o, d, output=1)
-        best = min(best, time.perf_counter() - t0)
-    return out, best
+def embree_time(scene, o, d, occluded):
+    """Seconds for one timed Embree query over all rays (the cheapest closest-hit query)."""
+    t0 = time.perf_counter()
+    scene.run(o, d, query="OCCLUDED" if occluded else "INTERSECT")
+    return time.perf_counter() - t0
 
 
-def scanray_run(exe, mesh, o, d, occluded, threads, tmp):
+def embree_results(scene, o, d, occluded):
+    """Embree's full answers (untimed): occlusion flags, or tfar/primID/u/v."""
+    return scene.run(o, d, query="OCCLUDED") if occluded else scene.run(o, d, output=1)
+
+
+def scanray_cmd(exe, mesh, o, d, occluded, threads, tmp):
     rays = os.path.join(tmp, "rays.npy")
     out = os.path.join(tmp, "hits.npy")
     np.save(rays, np.concatenate([o, d], axis=1).astype(np.float32))
@@ -136,16 +146,41 @@ def scanray_run(exe, mesh, o, d, occluded, threads, tmp):
         cmd.append("--occluded")
     if threads == 1:
         cmd = ["taskset", "-c", str(ALL_CPUS[0])] + cmd
+    return cmd, out
+
+
+def scanray_once(cmd, out):
+    """One `scanray rays` run: (hits array, build seconds, intersect seconds)."""
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"scanray failed: {p.stderr.strip()}")
+    b = float(re.search(r"build: ([0-9.]+) ms", p.stderr).group(1)) / 1e3
+    i = float(re.search(r"intersect: ([0-9.]+) ms", p.stderr).group(1)) / 1e3
+    return np.load(out), b, i
+
+
+def scanray_run(exe, mesh, o, d, occluded, threads, tmp):
+    cmd, out = scanray_cmd(exe, mesh, o, d, occluded, threads, tmp)
     best_i, best_b, res = float("inf"), float("inf"), None
     for _ in range(REPEATS):
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        if p.returncode != 0:
-            raise SystemExit(f"scanray failed: {p.stderr.strip()}")
-        b = float(re.search(r"build: ([0-9.]+) ms", p.stderr).group(1)) / 1e3
-        i = float(re.search(r"intersect: ([0-9.]+) ms", p.stderr).group(1)) / 1e3
+        res, b, i = scanray_once(cmd, out)
         best_b, best_i = min(best_b, b), min(best_i, i)
-        res = np.load(out)
     return res, best_b, best_i
+
+
+def race(exe, mesh, scene, o, d, occluded, tmp):
+    """Interleaved single-thread repetitions: Embree (pinned in-process) then scanray
+    (taskset), REPEATS times. Returns (embree best s, scanray hits, build best s, best s)."""
+    cmd, out = scanray_cmd(exe, mesh, o, d, occluded, 1, tmp)
+    best_e = best_s = best_b = float("inf")
+    res = None
+    for _ in range(REPEATS):
+        os.sched_setaffinity(0, {ALL_CPUS[0]})
+        best_e = min(best_e, embree_time(scene, o, d, occluded))
+        os.sched_setaffinity(0, set(ALL_CPUS))
+        res, b, i = scanray_once(cmd, out)
+        best_b, best_s = min(best_b, b), min(best_s, i)
+    return best_e, res, best_b, best_s
 
 
 def compare(eh, sh):
@@ -163,6 +198,7 @@ def main():
     exe = build_scanray()
     rng = np.random.default_rng(SEED)
     rows, builds = [], []
+    print("load average at start: %.2f %.2f %.2f" % os.getloadavg())
     print(f"CPUs available: {len(ALL_CPUS)}; embreex queries are single-threaded (rtcIntersect1 loop)")
     for name, path in MESHES:
         if not os.path.exists(path):
@@ -172,24 +208,27 @@ def main():
         verts = np.asarray(tm.vertices, dtype=np.float32)
         faces = np.asarray(tm.faces, dtype=np.int32)
         lo, hi = verts.min(axis=0).astype(np.float64), verts.max(axis=0).astype(np.float64)
+        # Best of REPEATS builds for Embree too (scanray's build time is its best run).
         os.sched_setaffinity(0, {ALL_CPUS[0]})
-        scene1, eb1 = embree_build(verts, faces)
+        builds1 = [embree_build(verts, faces) for _ in range(REPEATS)]
+        scene1, eb1 = builds1[-1][0], min(t for _, t in builds1)
+        del builds1[:-1]
         os.sched_setaffinity(0, set(ALL_CPUS))
-        _, eball = embree_build(verts, faces)
+        eball = min(embree_build(verts, faces)[1] for _ in range(REPEATS))
         po, pd = primary_rays(lo, hi)
         io_, id_ = incoherent_rays(lo, hi, rng, 100_000 if quick else 1_000_000)
         with tempfile.TemporaryDirectory() as tmp:
             os.sched_setaffinity(0, {ALL_CPUS[0]})
-            e_prim, _ = embree_trace(scene1, po, pd, False)
+            e_prim = embree_results(scene1, po, pd, False)
             so, sd = shadow_rays(po, pd, e_prim, verts, faces, lo, hi)
             os.sched_setaffinity(0, set(ALL_CPUS))
             sb1 = sball = None
             for kind, o, d, occ in [("primary", po, pd, False), ("incoherent", io_, id_, False),
                                     ("shadow", so, sd, True)]:
                 os.sched_setaffinity(0, {ALL_CPUS[0]})
-                eh, et = embree_trace(scene1, o, d, occ)
+                eh = embree_results(scene1, o, d, occ)
                 os.sched_setaffinity(0, set(ALL_CPUS))
-                sh1, b1, st1 = scanray_run(exe, path, o, d, occ, 1, tmp)
+                et, sh1, b1, st1 = race(exe, path, scene1, o, d, occ, tmp)
                 shn, bn, stn = scanray_run(exe, path, o, d, occ, len(ALL_CPUS), tmp)
                 sb1 = b1 if sb1 is None else min(sb1, b1)
                 sball = bn if sball is None else min(sball, bn)
@@ -219,6 +258,9 @@ def main():
     print("|---|---:|---:|---:|---:|---:|---:|")
     for name, nt, e1, en, s1, sn in builds:
         print(f"| {name} | {nt} | {e1:.1f} | {en:.1f} | {s1:.1f} | {sn:.1f} | {s1 / e1:.2f} |")
+    print()
+    print("load average at end: %.2f %.2f %.2f" % os.getloadavg())
+    print("Embree timed with query=INTERSECT / OCCLUDED; repetitions interleaved, best of", REPEATS)
     ok = all(r[6] >= 0.9999 and (np.isnan(r[8]) or r[8] <= 1e-4) for r in rows)
     print()
     print("agreement >= 99.99% and max rel dt <= 1e-4:", "PASS" if ok else "FAIL")

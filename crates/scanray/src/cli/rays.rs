@@ -2,8 +2,11 @@
 //!
 //! Input `--rays`: an N×6 float32 (or float64) `.npy` array, rows `ox oy oz dx dy dz`.
 //! Output `--out`: N×4 float32, rows `t prim u v` (`t = inf`, `prim = -1`, `u = v = 0` on a
-//! miss); with `--occluded`, N×1 float32 of 1.0 (occluded in `(0, ∞)`) or 0.0. Build and
-//! intersection times (I/O excluded) go to stderr, with `--stats` the BVH statistics.
+//! miss); float64 instead when the mesh has 2²⁴ triangles or more, so that every primitive
+//! id stays exact (float32 holds every integer below 2²⁴). With `--occluded`, N×1 float32
+//! of 1.0 (occluded in `(0, ∞)`) or 0.0. Build and intersection times go to stderr, I/O
+//! excluded: the intersection time is the batch query call alone, without reading the rays
+//! or formatting and writing the hits. With `--stats`, the BVH statistics.
 
 use super::output::write_atomic;
 use super::CliError;
@@ -71,9 +74,15 @@ fn read_rays(path: &PathBuf) -> Result<Vec<Ray32>, CliError> {
         .collect())
 }
 
-fn npy_bytes(data: &[f32], shape: &[u64]) -> Result<Vec<u8>, CliError> {
+/// Largest primitive count whose ids (and the miss marker −1) are all exact in float32.
+const F32_EXACT_IDS: usize = 1 << 24;
+
+fn npy_bytes<T: npyz::AutoSerialize + Copy>(
+    data: &[T],
+    shape: &[u64],
+) -> Result<Vec<u8>, CliError> {
     use npyz::WriterBuilder;
-    let mut buf = Vec::with_capacity(data.len() * 4 + 128);
+    let mut buf = Vec::with_capacity(std::mem::size_of_val(data) + 128);
     let mut w = npyz::WriteOptions::new()
         .default_dtype()
         .shape(shape)
@@ -112,34 +121,53 @@ pub fn run(args: RaysArgs) -> Result<(), CliError> {
         eprintln!("{s}");
     }
 
+    // Timed: the library's batch query alone (the result is a Vec<Hit32> / Vec<bool>);
+    // formatting the .npy rows and writing the file are I/O and come after.
+    enum Answer {
+        Hits(Vec<Hit32>),
+        Occluded(Vec<bool>),
+    }
     let t1 = Instant::now();
-    let (data, shape) = if args.occluded {
-        let occ = if threads == 1 {
+    let answer = if args.occluded {
+        Answer::Occluded(if threads == 1 {
             accel.occluded_serial(&rays)
         } else {
             pool.install(|| accel.occluded(&rays))
-        };
-        let data: Vec<f32> = occ.iter().map(|&o| if o { 1.0 } else { 0.0 }).collect();
-        (data, [rays.len() as u64, 1])
+        })
     } else {
-        let hits = if threads == 1 {
+        Answer::Hits(if threads == 1 {
             accel.intersect_serial(&rays)
         } else {
             pool.install(|| accel.intersect(&rays))
-        };
-        let data: Vec<f32> = hits
-            .iter()
-            .flat_map(|h: &Hit32| {
-                if h.is_hit() {
-                    [h.t, h.prim as f32, h.u, h.v]
-                } else {
-                    [f32::INFINITY, -1.0, 0.0, 0.0]
-                }
-            })
-            .collect();
-        (data, [rays.len() as u64, 4])
+        })
     };
     let trace = t1.elapsed();
+    let wide_ids = mesh.indices.len() >= F32_EXACT_IDS;
+    let (data, shape) = match &answer {
+        Answer::Occluded(occ) => {
+            let data: Vec<f64> = occ.iter().map(|&o| if o { 1.0 } else { 0.0 }).collect();
+            (data, [rays.len() as u64, 1])
+        }
+        Answer::Hits(hits) => {
+            // f64 rows (t, prim, u, v); written as f32 when every id is exact there.
+            let data: Vec<f64> = hits
+                .iter()
+                .flat_map(|h: &Hit32| {
+                    if h.is_hit() {
+                        [
+                            f64::from(h.t),
+                            f64::from(h.prim),
+                            f64::from(h.u),
+                            f64::from(h.v),
+                        ]
+                    } else {
+                        [f64::INFINITY, -1.0, 0.0, 0.0]
+                    }
+                })
+                .collect();
+            (data, [rays.len() as u64, 4])
+        }
+    };
     let n = rays.len() as f64;
     eprintln!(
         "build: {:.3} ms ({} triangles, {threads} threads)",
@@ -157,5 +185,12 @@ pub fn run(args: RaysArgs) -> Result<(), CliError> {
             "closest hit"
         }
     );
-    write_atomic(&args.out, &npy_bytes(&data, &shape)?)
+    let bytes = if wide_ids && !args.occluded {
+        npy_bytes(&data, &shape)?
+    } else {
+        // Exact: t, u, v are f32 values and the ids are below 2^24.
+        let narrow: Vec<f32> = data.iter().map(|&x| x as f32).collect();
+        npy_bytes(&narrow, &shape)?
+    };
+    write_atomic(&args.out, &bytes)
 }

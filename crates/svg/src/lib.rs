@@ -16,8 +16,10 @@
 //!    ([`scanray_raster::path::flatten`]). Strokes are built in the path's *user* space (so that
 //!    a skewed or non-uniformly scaled stroke has SVG's shape: the pen is transformed too),
 //!    with the tolerance divided by the transform's largest stretch, and the outline is then
-//!    mapped to device space. Both are scan-converted with the chosen [`Antialias`] mode and
-//!    blended source-over in sRGB.
+//!    mapped to device space. Both are scan-converted with the chosen [`Antialias`] mode by
+//!    a reused [`scanray_raster::PolygonPainter`] (exact coverage streamed as runs, solid
+//!    interiors as span stores) and blended source-over in the chosen [`BlendSpace`] (sRGB
+//!    by default).
 //!
 //! # The coordinate mapping
 //! SVG's pixel (0,0) covers the square [0,1]²; scanray's pixel (0,0) is centred on the

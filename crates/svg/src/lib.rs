@@ -22,7 +22,7 @@
 //!    by default).
 //!
 //! # The coordinate mapping
-//! SVG's pixel (0,0) covers the square [0,1]²; scanray's pixel (0,0) is centred on the
+//! SVG's pixel (0,0) covers the square \[0,1\]²; scanray's pixel (0,0) is centred on the
 //! origin and covers [−½,½]². So **scanray = SVG − ½**: the device transform is
 //! `translate(−½, −½) · scale(W / width, H / height) · (usvg transforms)`. Without this
 //! shift every edge would land half a pixel off and a 1-unit frame would straddle two

@@ -68,7 +68,7 @@ fn rays(lo: [f32; 3], hi: [f32; 3]) -> Vec<Ray32> {
 
 #[test]
 fn rays_cli_matches_the_library() {
-    let mesh = scanray::mesh::load(&bunny()).unwrap();
+    let mesh = scanray::mesh::load(bunny()).unwrap();
     let accel = Accel::build(&mesh.positions, &mesh.indices).unwrap();
     let (lo, hi) = accel.bounds().unwrap();
     let rays = rays(lo, hi);

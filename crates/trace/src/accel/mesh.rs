@@ -23,6 +23,14 @@ const CHUNK: usize = 512;
 /// Rays per coherence decision (see [`Accel::trace_chunk`]).
 const GROUP: usize = 64;
 
+thread_local! {
+    /// Traversal stacks of the one-ray queries (reused: the renderer calls them per ray).
+    static ONE_RAY_STACK: std::cell::RefCell<Vec<(u32, f32)>> =
+        std::cell::RefCell::new(Vec::with_capacity(STACK));
+    static ONE_RAY_ANY_STACK: std::cell::RefCell<Vec<u32>> =
+        std::cell::RefCell::new(Vec::with_capacity(STACK));
+}
+
 /// Why a mesh cannot be built.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum AccelError {
@@ -245,12 +253,8 @@ impl Accel {
     #[inline]
     pub fn intersect1(&self, ray: &Ray32) -> Hit32 {
         let mut out = [Hit32::MISS];
-        intersect8(
-            &self.wide,
-            std::slice::from_ref(ray),
-            &mut out,
-            &mut Vec::with_capacity(STACK),
-        );
+        ONE_RAY_STACK
+            .with_borrow_mut(|st| intersect8(&self.wide, std::slice::from_ref(ray), &mut out, st));
         out[0]
     }
 
@@ -279,12 +283,8 @@ impl Accel {
     #[inline]
     pub fn occluded1(&self, ray: &Ray32) -> bool {
         let mut out = [false];
-        occluded8(
-            &self.wide,
-            std::slice::from_ref(ray),
-            &mut out,
-            &mut Vec::with_capacity(STACK),
-        );
+        ONE_RAY_ANY_STACK
+            .with_borrow_mut(|st| occluded8(&self.wide, std::slice::from_ref(ray), &mut out, st));
         out[0]
     }
 

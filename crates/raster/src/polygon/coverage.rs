@@ -331,6 +331,12 @@ impl CoverageRasterizer {
     /// Accumulates the exact inside area of the strip `[j, j+1]` into `acc`.
     fn row_strip(&mut self, j: f64, rule: FillRule, wf: f64) {
         let (top, bot) = (j, j + 1.0);
+        // Keep the active list ordered by x at the row's middle: it changes little from
+        // row to row, so this is near-linear, and every band below is then built nearly
+        // sorted (the order affects speed, and for coincident edges the f64 summation
+        // order; nothing else).
+        let mid = j + 0.5;
+        insertion_sort_by(&mut self.active, |a, b| a.x_at(mid) < b.x_at(mid));
         self.ys.clear();
         self.ys.push(top);
         self.ys.push(bot);

@@ -66,6 +66,13 @@ impl Node8 {
     /// distances.
     #[inline(always)]
     pub fn test<N: Lanes8>(&self, r: &TravRay, t_min: f32, t_max: f32) -> (u32, [f32; WIDTH]) {
+        let (mask, tn) = self.test_lanes::<N>(r, t_min, t_max);
+        (mask, tn.store())
+    }
+
+    /// [`Node8::test`] with the entry distances left in lanes.
+    #[inline(always)]
+    pub fn test_lanes<N: Lanes8>(&self, r: &TravRay, t_min: f32, t_max: f32) -> (u32, N) {
         // (No closures here: they would not inherit `#[inline(always)]`, and the AVX2
         // backend must be inlined into its `#[target_feature]` caller.)
         let (nx, fx) = self.slab::<N>(r, 0);
@@ -76,8 +83,34 @@ impl Node8 {
             .min(fy)
             .min(fz.min(N::splat(t_max)))
             .mul(N::splat(SLAB_SCALE));
-        (tn.le(tf), tn.store())
+        (tn.le(tf), tn)
     }
+}
+
+/// The children of `mask` sorted by entry distance `tn`, ties in lane order, into
+/// `c[..k]` (`k` = the number of children): exactly the order of a stable insertion sort,
+/// computed without data-dependent branches (each child's rank is the number of children
+/// before it, from two 8-lane compares), which costs less than an insertion sort's
+/// mispredicted branches on incoherent rays. Returns `k`.
+#[inline(always)]
+fn sort_children<N: Lanes8>(
+    mask: u32,
+    tn: N,
+    child: &[u32; WIDTH],
+    c: &mut [(u32, f32); WIDTH],
+) -> usize {
+    let d = tn.store();
+    let mut m = mask;
+    while m != 0 {
+        let i = m.trailing_zeros();
+        m &= m - 1;
+        let di = N::splat(d[i as usize]);
+        let below = (1u32 << i) - 1;
+        // Children before i: strictly nearer, or as near and in an earlier lane.
+        let before = (tn.lt(di) | (tn.le(di) & below)) & mask;
+        c[before.count_ones() as usize] = (child[i as usize], d[i as usize]);
+    }
+    mask.count_ones() as usize
 }
 
 /// The eight-wide BVH over triangle packets.
@@ -180,6 +213,9 @@ impl Bvh8 {
                         cur = n.child[mask.trailing_zeros() as usize];
                         continue 'traverse;
                     }
+                    // Insertion sort by entry distance: its branches predict well on the
+                    // coherent rays this path serves (the interleaved batch traversal uses
+                    // the branch-free `sort_children`, which gives the same order).
                     let mut c = [(0u32, 0f32); WIDTH];
                     let mut k = 0;
                     let mut m = mask;
@@ -313,7 +349,7 @@ impl Bvh8 {
         let cur = f.cur;
         if cur & LEAF == 0 {
             let n = &self.nodes[cur as usize];
-            let (mask, tn) = n.test::<N>(&f.tr, f.t_min, f.t_max);
+            let (mask, tn) = n.test_lanes::<N>(&f.tr, f.t_min, f.t_max);
             if mask != 0 {
                 if mask & (mask - 1) == 0 {
                     f.cur = n.child[mask.trailing_zeros() as usize];
@@ -321,20 +357,7 @@ impl Bvh8 {
                     return true;
                 }
                 let mut c = [(0u32, 0f32); WIDTH];
-                let mut k = 0;
-                let mut m = mask;
-                while m != 0 {
-                    let i = m.trailing_zeros() as usize;
-                    let e = (n.child[i], tn[i]);
-                    let mut j = k;
-                    while j > 0 && c[j - 1].1 > e.1 {
-                        c[j] = c[j - 1];
-                        j -= 1;
-                    }
-                    c[j] = e;
-                    k += 1;
-                    m &= m - 1;
-                }
+                let k = sort_children(mask, tn, &n.child, &mut c);
                 for &e in c[1..k].iter().rev() {
                     f.stack.push(e);
                 }
@@ -590,6 +613,26 @@ mod tests {
         let tree = build(prims, BuildParams::default());
         let tri = |k: usize| (tris[tree.order[k] as usize], tree.order[k]);
         Bvh8::collapse(tree.root.as_ref().unwrap(), &tri)
+    }
+
+    #[test]
+    fn branch_free_child_order_equals_a_stable_sort() {
+        // Every mask, distances drawn from a few values so ties are common.
+        let mut r = Pcg64::seed_from_u64(3);
+        let child: [u32; WIDTH] = std::array::from_fn(|i| 100 + i as u32);
+        for mask in 1u32..256 {
+            for _ in 0..20 {
+                let d: [f32; WIDTH] = std::array::from_fn(|_| r.gen_range(0..4) as f32 * 0.5);
+                let mut want: Vec<(u32, f32)> = (0..WIDTH)
+                    .filter(|&i| mask >> i & 1 != 0)
+                    .map(|i| (child[i], d[i]))
+                    .collect();
+                want.sort_by(|a, b| a.1.total_cmp(&b.1)); // stable: ties keep lane order
+                let mut c = [(0u32, 0f32); WIDTH];
+                let k = sort_children(mask, Scalar8(d), &child, &mut c);
+                assert_eq!(&c[..k], &want[..], "mask {mask:08b}, d {d:?}");
+            }
+        }
     }
 
     #[test]

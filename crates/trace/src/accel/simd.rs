@@ -209,6 +209,8 @@ pub trait Lanes8: Copy {
     fn max(self, o: Self) -> Self;
     /// Bit `i` set when lane `i` has `self <= o`.
     fn le(self, o: Self) -> u32;
+    /// Bit `i` set when lane `i` has `self < o`.
+    fn lt(self, o: Self) -> u32;
 }
 
 /// The scalar reference backend for eight lanes.
@@ -258,6 +260,10 @@ impl Lanes8 for Scalar8 {
     #[inline(always)]
     fn le(self, o: Self) -> u32 {
         (0..8).fold(0, |m, i| m | (u32::from(self.0[i] <= o.0[i]) << i))
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> u32 {
+        (0..8).fold(0, |m, i| m | (u32::from(self.0[i] < o.0[i]) << i))
     }
 }
 
@@ -315,6 +321,11 @@ mod avx {
         fn le(self, o: Self) -> u32 {
             // SAFETY: AVX available.
             unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(self.0, o.0)) as u32 }
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> u32 {
+            // SAFETY: AVX available.
+            unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, o.0)) as u32 }
         }
     }
 

@@ -89,7 +89,13 @@ impl TravRay {
         if !finite || (dx == 0.0 && dy == 0.0 && dz == 0.0) {
             return None;
         }
-        let idir = [inv_clamped(dx), inv_clamped(dy), inv_clamped(dz)];
+        // One packed division for the three components; clamping to ±f32::MAX is exactly
+        // `inv_clamped` (1/d is ±∞ only where it overflows, with the sign of d; never NaN
+        // for finite d).
+        let idir = (glam::Vec3A::ONE / glam::Vec3A::new(dx, dy, dz))
+            .max(glam::Vec3A::splat(-f32::MAX))
+            .min(glam::Vec3A::splat(f32::MAX))
+            .to_array();
         let near = [
             if idir[0] < 0.0 { 3 } else { 0 },
             if idir[1] < 0.0 { 4 } else { 1 },
@@ -104,8 +110,9 @@ impl TravRay {
     }
 }
 
-/// `1/d`, clamped to ±`f32::MAX` (sign of `d`) where it overflows, so `0·(1/d)` is never NaN.
-#[inline(always)]
+/// `1/d`, clamped to ±`f32::MAX` (sign of `d`) where it overflows, so `0·(1/d)` is never NaN:
+/// the scalar definition [`TravRay::new`]'s packed form is tested against.
+#[cfg(test)]
 fn inv_clamped(d: f32) -> f32 {
     let r = 1.0 / d;
     if r.is_finite() {
@@ -338,6 +345,52 @@ impl Bvh4 {
             match stack.pop() {
                 Some(c) => cur = c,
                 None => return false,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    #[test]
+    fn packed_inverse_direction_equals_the_scalar_clamp() {
+        let special = [
+            0.0f32,
+            -0.0,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            1e-45,
+            -1e-45,
+            1e-39,
+            2.9e-39,
+            -2.9e-39,
+            1.0,
+            -3.5,
+            f32::MAX,
+            -f32::MAX,
+        ];
+        let mut r = Pcg64::seed_from_u64(11);
+        let mut values: Vec<f32> = special.to_vec();
+        values.extend(
+            (0..3000)
+                .map(|_| f32::from_bits(r.gen::<u32>()))
+                .filter(|x| x.is_finite()),
+        );
+        for w in values.windows(3) {
+            let ray = Ray32::new([0.0; 3], [w[0], w[1], w[2]]);
+            match TravRay::new(&ray) {
+                None => assert!(w.iter().all(|&x| x == 0.0)),
+                Some(t) => {
+                    for a in 0..3 {
+                        assert_eq!(t.idir[a].to_bits(), inv_clamped(w[a]).to_bits(), "{w:?}");
+                        let near = if t.idir[a] < 0.0 { a + 3 } else { a };
+                        assert_eq!((t.near[a], t.far[a]), (near, (near + 3) % 6));
+                    }
+                }
             }
         }
     }

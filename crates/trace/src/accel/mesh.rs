@@ -294,8 +294,8 @@ impl Accel {
             .occluded_with::<Scalar8, Scalar4>(ray, &mut Vec::with_capacity(STACK))
     }
 
-    /// True when the rays of a group are coherent: every direction within about 8° of the
-    /// first one (`d·d₀ ≥ 0.99·|d|·|d₀|`). Such groups (camera rays, shadow rays of
+    /// True when the rays of a group are coherent: every sampled direction (every 8th ray
+    /// and the last) within about 8° of the first one (`d·d₀ ≥ 0.99·|d|·|d₀|`). Such groups (camera rays, shadow rays of
     /// neighbouring pixels toward one light) mostly revisit cached nodes and are traced one
     /// ray at a time; the others are traced [`super::bvh8::IN_FLIGHT`] rays interleaved, so
     /// their cache misses overlap (Embree leaves this choice to the caller through its
@@ -306,10 +306,15 @@ impl Accel {
             return true;
         };
         let d0 = Vec3A::from(first.dir).normalize_or_zero();
-        rays.iter().all(|r| {
+        // Every 8th ray and the last (the decision only changes the speed, never a
+        // result), and the cosine test squared (`d·d₀ ≥ 0`, `(d·d₀)² ≥ 0.99²·|d|²`): no
+        // square root per ray.
+        let ok = |r: &Ray32| {
             let d = Vec3A::from(r.dir);
-            d.dot(d0) >= 0.99 * d.length()
-        })
+            let c = d.dot(d0);
+            c >= 0.0 && c * c >= 0.9801 * d.length_squared()
+        };
+        rays.iter().step_by(8).all(ok) && rays.last().is_some_and(ok)
     }
 
     /// Splits `0..n` into maximal runs of groups of [`GROUP`] rays with the same

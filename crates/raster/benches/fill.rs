@@ -121,6 +121,26 @@ fn fills(c: &mut Criterion) {
                 })
             });
         }
+        if !aa {
+            // Diagnostic, not a contender: the bare pixel stores of the aliased rect (its
+            // 256 rows of 256 pixels, the same columns and rows, into the same 512² canvas),
+            // with no rasterization: the floor that any rasterizer writing them pays.
+            let mut canvas = Canvas::new(W, W).unwrap();
+            let src = [30u8, 120, 220, 255];
+            g.bench_function(BenchmarkId::new("store-floor", "rect256"), |b| {
+                b.iter(|| {
+                    let data = canvas.data_mut();
+                    let (x0, x1) = (black_box(101usize), black_box(357usize));
+                    for y in 81..337usize {
+                        let row = y * W as usize * 4;
+                        for px in data[row + x0 * 4..row + x1 * 4].chunks_exact_mut(4) {
+                            px.copy_from_slice(&src);
+                        }
+                    }
+                    black_box(&canvas);
+                })
+            });
+        }
         // A stroked 10-vertex polyline, width 5, miter joins, butt caps (both sides).
         let line = random_poly(&mut rng, 10, 256.0);
         let mut path = Path::default();

@@ -615,9 +615,31 @@ impl PolygonPainter {
     ) -> Result<(), RasterError> {
         let clip = clip.intersect(&canvas.bounds());
         match aa {
-            Antialias::None => self.spans.for_each_span(contours, rule, clip, |s| {
-                canvas.fill_span(s.y, s.x0, s.x1, color)
-            }),
+            Antialias::None => {
+                // Spans lie inside `clip`, which lies inside the canvas: store straight into
+                // the rows, with the premultiplied colour formed once per fill, not per span.
+                let src = premultiply(color);
+                let stride = canvas.width as usize * 4;
+                let data = &mut canvas.data;
+                if src[3] == 255 {
+                    self.spans.for_each_span(contours, rule, clip, |s| {
+                        let row = s.y as usize * stride;
+                        fill_opaque(
+                            &mut data[row + s.x0 as usize * 4..row + s.x1 as usize * 4],
+                            src,
+                        )
+                    })
+                } else {
+                    self.spans.for_each_span(contours, rule, clip, |s| {
+                        let row = s.y as usize * stride;
+                        for px in data[row + s.x0 as usize * 4..row + s.x1 as usize * 4]
+                            .chunks_exact_mut(4)
+                        {
+                            blend_px(px, src, 255);
+                        }
+                    })
+                }
+            }
             Antialias::Exact => self
                 .coverage
                 .for_each_run(contours, rule, clip, |run| match run {

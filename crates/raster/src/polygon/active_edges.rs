@@ -224,14 +224,19 @@ impl ScanlineFiller {
                 ael.edges.push(*e);
                 added = true;
             }
-            if added || ael.edges.len() > 1 {
+            // The fused pass below leaves the list sorted for the next scanline, so only a
+            // merged bucket can put it out of order.
+            if added {
                 ael.sort();
             }
             match rule {
-                FillRule::NonZero => emit_row::<false>(&ael.edges, y as i32, cx0, cx1, &mut emit),
-                FillRule::EvenOdd => emit_row::<true>(&ael.edges, y as i32, cx0, cx1, &mut emit),
+                FillRule::NonZero => {
+                    emit_row_and_step::<false>(&mut ael.edges, y, cx0, cx1, &mut emit)
+                }
+                FillRule::EvenOdd => {
+                    emit_row_and_step::<true>(&mut ael.edges, y, cx0, cx1, &mut emit)
+                }
             }
-            ael.retire_and_step(y);
         }
         Ok(())
     }
@@ -248,9 +253,77 @@ impl ScanlineFiller {
     }
 }
 
-/// Walks one sorted scanline of active edges and emits its maximal inside runs, clipped to
-/// `[cx0, cx1)`. `EVEN_ODD` selects the fill rule at compile time.
+/// Walks one sorted scanline `y` of active edges and emits its maximal inside runs,
+/// clipped to `[cx0, cx1)`; in the same pass, drops the edges whose last scanline is `y`,
+/// steps the others to `y + 1` and keeps them sorted by `q` (each stepped edge is
+/// insertion-sorted into the already written prefix, which lies wholly behind the read
+/// position, so no unread edge is overwritten). `EVEN_ODD` selects the fill rule at
+/// compile time.
+///
+/// This is the walk `emit_row` followed by [`ActiveEdgeList::retire_and_step`] and
+/// [`ActiveEdgeList::sort`], in one pass over the list instead of three (the unit test
+/// below checks that on random lists with ties, crossings and retirements).
 #[inline]
+fn emit_row_and_step<const EVEN_ODD: bool>(
+    edges: &mut Vec<ActiveEdge>,
+    y: i64,
+    cx0: i64,
+    cx1: i64,
+    emit: &mut impl FnMut(Span),
+) {
+    let yi = y as i32;
+    let n = edges.len();
+    let e = edges.as_mut_slice();
+    let mut wind: i64 = 0;
+    let mut inside = false;
+    let mut start = 0i64;
+    let mut kept = 0usize;
+    let mut i = 0usize;
+    while i < n {
+        let x = e[i].q;
+        while i < n && e[i].q == x {
+            let mut cur = e[i];
+            i += 1;
+            wind += cur.winding as i64;
+            if cur.last > y {
+                cur.step();
+                if kept == i - 1 && (kept == 0 || e[kept - 1].q <= cur.q) {
+                    // The common case: nothing retired before it and still in order, so the
+                    // edge stays where it is and only its moving state is written back.
+                    e[kept].q = cur.q;
+                    e[kept].r = cur.r;
+                } else {
+                    let mut j = kept;
+                    while j > 0 && e[j - 1].q > cur.q {
+                        e[j] = e[j - 1];
+                        j -= 1;
+                    }
+                    e[j] = cur;
+                }
+                kept += 1;
+            }
+        }
+        let now = if EVEN_ODD { wind & 1 != 0 } else { wind != 0 };
+        if now != inside {
+            if now {
+                start = x;
+            } else {
+                push_clipped(start, x, yi, cx0, cx1, emit);
+            }
+            inside = now;
+        }
+    }
+    if inside {
+        // Only when edges right of the clip were dropped: the run reaches the clip's end.
+        push_clipped(start, cx1, yi, cx0, cx1, emit);
+    }
+    edges.truncate(kept);
+}
+
+/// Walks one sorted scanline of active edges and emits its maximal inside runs, clipped to
+/// `[cx0, cx1)`. `EVEN_ODD` selects the fill rule at compile time. (The sweep uses the
+/// fused [`emit_row_and_step`]; this unfused walk is its reference in the tests.)
+#[cfg(test)]
 fn emit_row<const EVEN_ODD: bool>(
     edges: &[ActiveEdge],
     y: i32,
@@ -280,7 +353,6 @@ fn emit_row<const EVEN_ODD: bool>(
         }
     }
     if inside {
-        // Only when edges right of the clip were dropped: the run reaches the clip's end.
         push_clipped(start, cx1, y, cx0, cx1, emit);
     }
 }
@@ -295,5 +367,71 @@ fn push_clipped(a: i64, b: i64, y: i32, cx0: i64, cx1: i64, emit: &mut impl FnMu
             x0: a as i32,
             x1: b as i32,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    fn key(e: &ActiveEdge) -> (i64, i64, i64, i64, i64, i64, i32) {
+        (e.q, e.r, e.d, e.qs, e.rs, e.last, e.winding)
+    }
+
+    /// The fused walk-retire-step-sort pass equals the three separate passes (spans and
+    /// the resulting list, order included) on random sorted lists with many equal `q`,
+    /// edges crossing between rows, and edges retiring at the row.
+    #[test]
+    fn fused_row_pass_equals_separate_passes() {
+        let mut rng = Pcg64::seed_from_u64(31);
+        for case in 0..20_000 {
+            let n = rng.gen_range(0..12);
+            let y = 5i64;
+            let mut edges: Vec<ActiveEdge> = (0..n)
+                .map(|_| {
+                    let d = rng.gen_range(1..2000i64);
+                    ActiveEdge {
+                        q: rng.gen_range(-6..10),
+                        r: rng.gen_range(0..d),
+                        d,
+                        qs: rng.gen_range(-4..5),
+                        rs: rng.gen_range(0..d),
+                        last: rng.gen_range(y..y + 3),
+                        winding: if rng.gen() { 1 } else { -1 },
+                    }
+                })
+                .collect();
+            edges.sort_by_key(|e| e.q);
+            let (cx0, cx1) = (rng.gen_range(-8..3), rng.gen_range(3..12));
+            for even_odd in [false, true] {
+                let mut a_spans = Vec::new();
+                let mut a = ActiveEdgeList {
+                    edges: edges.clone(),
+                };
+                let mut push = |s: Span| a_spans.push(s);
+                if even_odd {
+                    emit_row::<true>(&a.edges, y as i32, cx0, cx1, &mut push);
+                } else {
+                    emit_row::<false>(&a.edges, y as i32, cx0, cx1, &mut push);
+                }
+                a.retire_and_step(y);
+                a.sort();
+                let mut b_spans = Vec::new();
+                let mut b = edges.clone();
+                let mut push = |s: Span| b_spans.push(s);
+                if even_odd {
+                    emit_row_and_step::<true>(&mut b, y, cx0, cx1, &mut push);
+                } else {
+                    emit_row_and_step::<false>(&mut b, y, cx0, cx1, &mut push);
+                }
+                assert_eq!(a_spans, b_spans, "case {case}");
+                let ka: Vec<_> = a.edges.iter().map(key).collect();
+                let kb: Vec<_> = b.iter().map(key).collect();
+                assert_eq!(ka, kb, "case {case}");
+                assert!(kb.windows(2).all(|w| w[0].0 <= w[1].0));
+            }
+        }
     }
 }

@@ -307,8 +307,10 @@ impl Bvh8 {
 /// Stack capacity for the traversals (grows if ever needed).
 pub const STACK8: usize = STACK * 2;
 
-/// Rays in flight in the interleaved batch traversals.
-pub const IN_FLIGHT: usize = 8;
+/// Rays in flight in the interleaved batch traversals (12 measured 2-10% faster than 8 on
+/// the bunny's incoherent rays once the child ordering became branch-free, and level on
+/// the armadillo; 6 was slower on the bunny).
+pub const IN_FLIGHT: usize = 12;
 
 /// One ray of an interleaved traversal.
 struct Flight {
@@ -673,6 +675,23 @@ mod tests {
             assert_eq!(occ, want_occ, "dispatched any-hit stream, n = {n}");
             b.occluded_stream::<Scalar8, Scalar4>(&rays, &mut occ);
             assert_eq!(occ, want_occ, "scalar any-hit stream, n = {n}");
+            // Batches around the number of rays in flight: launch, retire and refill.
+            for len in [
+                1,
+                IN_FLIGHT - 1,
+                IN_FLIGHT,
+                IN_FLIGHT + 1,
+                2 * IN_FLIGHT + 3,
+            ] {
+                intersect8_stream(&b, &rays[..len], &mut out[..len]);
+                assert_eq!(out[..len], want[..len], "stream of {len} rays, n = {n}");
+                occluded8_stream(&b, &rays[..len], &mut occ[..len]);
+                assert_eq!(
+                    occ[..len],
+                    want_occ[..len],
+                    "any-hit stream of {len}, n = {n}"
+                );
+            }
         }
     }
 }

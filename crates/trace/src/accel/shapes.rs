@@ -11,7 +11,7 @@
 //! its own tie rule (the scene intersector: least `t`, then lowest object index).
 
 use super::binary::{flatten, BinNode, LEAF_FLAG};
-use super::build::{build, Box3, BuildParams, PrimRef};
+use super::build::{build, Box3, BuildParams, PrimRef, MEDIAN_DEPTH};
 use crate::{Aabb, Ray};
 use glam::Vec3A;
 
@@ -80,43 +80,9 @@ impl From<&BinNode> for ShapeNode {
     }
 }
 
-/// A LIFO of node indices that lives on the call stack while it holds at most 32 entries
-/// (any balanced tree of 2³² leaves) and spills to the heap beyond, so deep trees still work.
-struct TraversalStack {
-    inline: [u32; 32],
-    len: usize,
-    spill: Vec<u32>,
-}
-
-impl TraversalStack {
-    #[inline]
-    fn new() -> Self {
-        Self {
-            inline: [0; 32],
-            len: 0,
-            spill: Vec::new(),
-        }
-    }
-
-    #[inline]
-    fn push(&mut self, x: u32) {
-        if self.len < self.inline.len() {
-            self.inline[self.len] = x;
-            self.len += 1;
-        } else {
-            self.spill.push(x);
-        }
-    }
-
-    #[inline]
-    fn pop(&mut self) -> Option<u32> {
-        if let Some(x) = self.spill.pop() {
-            return Some(x);
-        }
-        self.len = self.len.checked_sub(1)?;
-        Some(self.inline[self.len])
-    }
-}
+/// Traversal stack size. A binary traversal holds at most one entry per level of the path,
+/// and the builder bounds the depth by `MEDIAN_DEPTH + log2(n)` with n < 2³².
+const STACK: usize = MEDIAN_DEPTH + 33;
 
 const GAMMA3_F64: f64 = 3.0 * (f64::EPSILON * 0.5) / (1.0 - 3.0 * (f64::EPSILON * 0.5)) * 1.0001;
 
@@ -201,7 +167,8 @@ impl ShapeBvh {
         let inv = d.map(|x| 1.0 / x);
         let near = inv.map(|x| usize::from(x.is_sign_negative()));
         let mut limit = t_max;
-        let mut stack = TraversalStack::new();
+        let mut stack = [0u32; STACK];
+        let mut sp = 0;
         let mut cur = 0usize;
         loop {
             let n = &self.nodes[cur];
@@ -218,15 +185,17 @@ impl ShapeBvh {
                     } else {
                         (n.offset as usize, cur + 1)
                     };
-                    stack.push(second as u32);
+                    stack[sp] = second as u32;
+                    sp += 1;
                     cur = first;
                     continue;
                 }
             }
-            match stack.pop() {
-                Some(c) => cur = c as usize,
-                None => return,
+            if sp == 0 {
+                return;
             }
+            sp -= 1;
+            cur = stack[sp] as usize;
         }
     }
 
@@ -257,18 +226,6 @@ impl ShapeBvh {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn traversal_stack_is_lifo_past_its_inline_part() {
-        let mut s = TraversalStack::new();
-        for x in 0..200 {
-            s.push(x);
-        }
-        for x in (0..200).rev() {
-            assert_eq!(s.pop(), Some(x));
-        }
-        assert_eq!(s.pop(), None);
-    }
 
     #[test]
     fn outward_rounding_contains_the_f64_value() {

@@ -232,11 +232,10 @@ def main():
                 if (w, h) == sizes[0] and threads == 1:
                     if any(m.get("transmit", 0) for m in scene.get("materials", {}).values()):
                         # re-render POV-Ray with the shadow copies for the comparison
-                        with open(pov, "w") as f:
+                        cmp_pov = pov[:-4] + "_compare.pov"
+                        with open(cmp_pov, "w") as f:
                             f.write(to_pov(scene, w, h, shadow_copies=True))
-                        wall(pov_cmd(pov, p_png, w, h, threads), 1)
-                        with open(pov, "w") as f:
-                            f.write(to_pov(scene, w, h))
+                        wall(pov_cmd(cmp_pov, p_png, w, h, threads), 1)
                     diffs[name] = image_diff(p_png, s_png)
     print()
     print("| scene | mean abs diff (/255) | pixels > 8/255 |")

@@ -122,9 +122,11 @@ fn fills(c: &mut Criterion) {
             });
         }
         if !aa {
-            // Diagnostic, not a contender: the bare pixel stores of the aliased rect (its
+            // Diagnostics, not contenders: the bare pixel stores of the aliased rect (its
             // 256 rows of 256 pixels, the same columns and rows, into the same 512² canvas),
             // with no rasterization: the floor that any rasterizer writing them pays.
+            // `store-floor` stores pixel by pixel; `memcpy-floor` copies each row from a
+            // pre-filled row of the colour (glibc's vector memcpy), the fastest store found.
             let mut canvas = Canvas::new(W, W).unwrap();
             let src = [30u8, 120, 220, 255];
             g.bench_function(BenchmarkId::new("store-floor", "rect256"), |b| {
@@ -136,6 +138,19 @@ fn fills(c: &mut Criterion) {
                         for px in data[row + x0 * 4..row + x1 * 4].chunks_exact_mut(4) {
                             px.copy_from_slice(&src);
                         }
+                    }
+                    black_box(&canvas);
+                })
+            });
+            let pattern: Vec<u8> = (0..W as usize * 4).map(|i| src[i % 4]).collect();
+            g.bench_function(BenchmarkId::new("memcpy-floor", "rect256"), |b| {
+                b.iter(|| {
+                    let data = canvas.data_mut();
+                    let (x0, x1) = (black_box(101usize), black_box(357usize));
+                    let n = (x1 - x0) * 4;
+                    for y in 81..337usize {
+                        let row = y * W as usize * 4 + x0 * 4;
+                        data[row..row + n].copy_from_slice(&pattern[..n]);
                     }
                     black_box(&canvas);
                 })

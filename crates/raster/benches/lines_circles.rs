@@ -50,6 +50,45 @@ impl DrawTarget for Framebuffer {
     }
 }
 
+/// tiny-skia's aliased hairline setup: an opaque paint of `rgb` and a zero-width stroke.
+fn hairline(rgb: [u8; 3]) -> (tiny_skia::Paint<'static>, tiny_skia::Stroke) {
+    let mut paint = tiny_skia::Paint::default();
+    paint.set_color_rgba8(rgb[0], rgb[1], rgb[2], 255);
+    paint.anti_alias = false;
+    let stroke = tiny_skia::Stroke {
+        width: 0.0,
+        ..Default::default()
+    };
+    (paint, stroke)
+}
+
+/// One tiny-skia path per segment. Pixel centres are at +0.5 in tiny-skia's continuous
+/// coordinates.
+fn skia_segments(lines: &[(Point, Point)]) -> Vec<tiny_skia::Path> {
+    lines
+        .iter()
+        .map(|&(p0, p1)| {
+            let mut pb = tiny_skia::PathBuilder::new();
+            pb.move_to(p0.x as f32 + 0.5, p0.y as f32 + 0.5);
+            pb.line_to(p1.x as f32 + 0.5, p1.y as f32 + 0.5);
+            pb.finish().unwrap()
+        })
+        .collect()
+}
+
+/// Strokes every path as a tiny-skia hairline into `pixmap`.
+fn skia_strokes(
+    pixmap: &mut tiny_skia::Pixmap,
+    paths: &[tiny_skia::Path],
+    paint: &tiny_skia::Paint,
+    stroke: &tiny_skia::Stroke,
+) {
+    for path in paths {
+        pixmap.stroke_path(path, paint, stroke, tiny_skia::Transform::identity(), None);
+    }
+    black_box(pixmap.data()[0]);
+}
+
 fn random_lines(n: usize, seed: u64) -> Vec<(Point, Point)> {
     let mut rng = Pcg64::seed_from_u64(seed);
     let mut out = Vec::with_capacity(n);
@@ -91,36 +130,10 @@ fn bench_lines(c: &mut Criterion) {
     });
 
     let mut pixmap = tiny_skia::Pixmap::new(SIZE, SIZE).unwrap();
-    let mut paint = tiny_skia::Paint::default();
-    paint.set_color_rgba8(200, 30, 40, 255);
-    paint.anti_alias = false;
-    let stroke = tiny_skia::Stroke {
-        width: 0.0,
-        ..Default::default()
-    };
-    // Pixel centres are at +0.5 in tiny-skia's continuous coordinates.
-    let ts_paths: Vec<tiny_skia::Path> = lines
-        .iter()
-        .map(|&(p0, p1)| {
-            let mut pb = tiny_skia::PathBuilder::new();
-            pb.move_to(p0.x as f32 + 0.5, p0.y as f32 + 0.5);
-            pb.line_to(p1.x as f32 + 0.5, p1.y as f32 + 0.5);
-            pb.finish().unwrap()
-        })
-        .collect();
+    let (paint, stroke) = hairline([200, 30, 40]);
+    let ts_paths = skia_segments(&lines);
     g.bench_function("tiny-skia hairline", |b| {
-        b.iter(|| {
-            for path in &ts_paths {
-                pixmap.stroke_path(
-                    path,
-                    &paint,
-                    &stroke,
-                    tiny_skia::Transform::identity(),
-                    None,
-                );
-            }
-            black_box(pixmap.data()[0]);
-        })
+        b.iter(|| skia_strokes(&mut pixmap, &ts_paths, &paint, &stroke))
     });
 
     let mut fb = Framebuffer {
@@ -184,35 +197,10 @@ fn bench_clipped(c: &mut Criterion) {
         });
     }
     let mut pixmap = tiny_skia::Pixmap::new(SIZE, SIZE).unwrap();
-    let mut paint = tiny_skia::Paint::default();
-    paint.set_color_rgba8(10, 120, 40, 255);
-    paint.anti_alias = false;
-    let stroke = tiny_skia::Stroke {
-        width: 0.0,
-        ..Default::default()
-    };
-    let ts_far: Vec<tiny_skia::Path> = far
-        .iter()
-        .map(|&(p0, p1)| {
-            let mut pb = tiny_skia::PathBuilder::new();
-            pb.move_to(p0.x as f32 + 0.5, p0.y as f32 + 0.5);
-            pb.line_to(p1.x as f32 + 0.5, p1.y as f32 + 0.5);
-            pb.finish().unwrap()
-        })
-        .collect();
+    let (paint, stroke) = hairline([10, 120, 40]);
+    let ts_far = skia_segments(&far);
     g.bench_function("tiny-skia hairline endpoints ±1e9", |b| {
-        b.iter(|| {
-            for path in &ts_far {
-                pixmap.stroke_path(
-                    path,
-                    &paint,
-                    &stroke,
-                    tiny_skia::Transform::identity(),
-                    None,
-                );
-            }
-            black_box(pixmap.data()[0]);
-        })
+        b.iter(|| skia_strokes(&mut pixmap, &ts_far, &paint, &stroke))
     });
     g.finish();
 }
@@ -248,13 +236,7 @@ fn bench_circles(c: &mut Criterion) {
     });
 
     let mut pixmap = tiny_skia::Pixmap::new(SIZE, SIZE).unwrap();
-    let mut paint = tiny_skia::Paint::default();
-    paint.set_color_rgba8(20, 40, 200, 255);
-    paint.anti_alias = false;
-    let stroke = tiny_skia::Stroke {
-        width: 0.0,
-        ..Default::default()
-    };
+    let (paint, stroke) = hairline([20, 40, 200]);
     let ts_paths: Vec<tiny_skia::Path> = circles
         .iter()
         .map(|&(c, r)| {
@@ -263,18 +245,7 @@ fn bench_circles(c: &mut Criterion) {
         })
         .collect();
     g.bench_function("tiny-skia hairline", |b| {
-        b.iter(|| {
-            for path in &ts_paths {
-                pixmap.stroke_path(
-                    path,
-                    &paint,
-                    &stroke,
-                    tiny_skia::Transform::identity(),
-                    None,
-                );
-            }
-            black_box(pixmap.data()[0]);
-        })
+        b.iter(|| skia_strokes(&mut pixmap, &ts_paths, &paint, &stroke))
     });
 
     let mut fb = Framebuffer {

@@ -20,6 +20,21 @@ fn decode(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
     (info.width, info.height, buf[..info.buffer_size()].to_vec())
 }
 
+/// Runs `scanray draw SVG -o OUT EXTRA...`, asserts success, and decodes the PNG.
+fn draw_ok(svg: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> (u32, u32, Vec<u8>) {
+    let st = Command::new(env!("CARGO_BIN_EXE_scanray"))
+        .args(["draw", svg.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    decode(out)
+}
+
 #[test]
 fn draws_an_svg() {
     let d = tmp_dir("ok");
@@ -34,17 +49,7 @@ fn draws_an_svg() {
     .unwrap();
     for aa in ["exact", "ssaa4", "none"] {
         let out = d.join(format!("out-{aa}.png"));
-        let st = Command::new(env!("CARGO_BIN_EXE_scanray"))
-            .args(["draw", svg.to_str().unwrap(), "-o", out.to_str().unwrap()])
-            .args(["--aa", aa, "--width", "40"])
-            .output()
-            .unwrap();
-        assert!(
-            st.status.success(),
-            "{}",
-            String::from_utf8_lossy(&st.stderr)
-        );
-        let (w, h, px) = decode(&out);
+        let (w, h, px) = draw_ok(&svg, &out, &["--aa", aa, "--width", "40"]);
         assert_eq!((w, h), (40, 20));
         let at = |x: usize, y: usize| &px[(y * 40 + x) * 4..(y * 40 + x) * 4 + 4];
         assert_eq!(at(5, 5), &[0, 255, 0, 255]); // inside the rect (scale 2)
@@ -129,18 +134,7 @@ fn blend_space_changes_edges_and_translucent_paint_as_the_closed_form_says() {
     )
     .unwrap();
     let render = |extra: &[&str], name: &str| {
-        let out = d.join(name);
-        let st = Command::new(env!("CARGO_BIN_EXE_scanray"))
-            .args(["draw", svg.to_str().unwrap(), "-o", out.to_str().unwrap()])
-            .args(extra)
-            .output()
-            .unwrap();
-        assert!(
-            st.status.success(),
-            "{}",
-            String::from_utf8_lossy(&st.stderr)
-        );
-        let (w, h, px) = decode(&out);
+        let (w, h, px) = draw_ok(&svg, &d.join(name), extra);
         assert_eq!((w, h), (20, 4));
         px
     };

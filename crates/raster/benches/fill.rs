@@ -121,6 +121,14 @@ fn fills(c: &mut Criterion) {
                 })
             });
         }
+        // tiny-skia's dedicated rect call (Blend2D's FillRectU/A use their rect calls), next
+        // to its path fill above: the same 256² rect, pixel (0,0) covering [0,1]².
+        let mut pixmap = tiny_skia::Pixmap::new(W, W).unwrap();
+        let r = tiny_skia::Rect::from_xywh(100.75, 81.0, 256.0, 256.0).unwrap();
+        let p = paint(aa);
+        g.bench_function(BenchmarkId::new("tiny-skia fill_rect", "rect256"), |b| {
+            b.iter(|| pixmap.fill_rect(black_box(r), &p, tiny_skia::Transform::identity(), None))
+        });
         if !aa {
             // Diagnostics, not contenders: the bare pixel stores of the aliased rect (its
             // 256 rows of 256 pixels, the same columns and rows, into the same 512² canvas),

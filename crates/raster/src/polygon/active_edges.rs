@@ -2,10 +2,10 @@
 //!
 //! Algorithm (Foley et al. §3.6; Shirley et al., scan-line polygon fill): sweep the
 //! scanlines of the clip from top to bottom; at each scanline merge the edge-table bucket
-//! into the active edge list, keep the list sorted by crossing x (insertion sort: between
-//! neighbouring scanlines the order changes only where edges cross), walk it left to right
-//! accumulating winding, emit the runs where the fill rule says "inside", drop the edges
-//! whose last scanline this was, and step every remaining edge to the next scanline.
+//! into the active edge list, keep the list sorted by crossing x (between neighbouring
+//! scanlines the order changes only where edges cross), walk it left to right accumulating
+//! winding, emit the runs where the fill rule says "inside", drop the edges whose last
+//! scanline this was, and step every remaining edge to the next scanline.
 //!
 //! Exact incremental x. At scanline y (y in pixels, `Y = 256·y` in grid units) an edge from
 //! `top` to `bot` (dy = bot.y − top.y > 0, dx = bot.x − top.x) crosses at
@@ -14,8 +14,25 @@
 //! We keep `q` and the remainder `r = q·D − N ∈ [0, D)`; one scanline down adds `256·dx` to
 //! `N`, which we split once per edge as `256·dx = qs·D + rs` (Euclidean, `0 <= rs < D`), so
 //! a step is `q += qs; r −= rs; if r < 0 { r += D; q += 1 }` — the integer DDA of
-//! Bresenham-style edge walkers, with no accumulated rounding. The initial `N` is formed in
-//! `i128` (products of 2^49-unit coordinates); afterwards all state fits in `i64`.
+//! Bresenham-style edge walkers, with no accumulated rounding (done without a branch: the
+//! sign of `r` is the carry). The initial `N` is formed in `i128` (products of 2^49-unit
+//! coordinates); afterwards all state fits in `i64`.
+//!
+//! Layout (structure of arrays). The list keeps the moving state `q` and `r` in two dense
+//! arrays and the per-edge constants ([`EdgeSlope`]: `D`, `qs`, `rs`, last row, winding) in
+//! a third, all in the same order (sorted by `q`). The walk over a row reads only `q` (and,
+//! for NonZero, the windings); the DDA step is one branch-free pass over the arrays that also
+//! notes whether any two edges changed order; the list is re-sorted (insertion sort, linear
+//! for the few swaps that crossings cause) only then or when a bucket was merged in, and
+//! compacted only on the rows where some edge retires (the list tracks the next such row).
+//!
+//! Spans from the sorted list, exactly. With the crossings sorted, `q_0 <= q_1 <= …`, the
+//! number of edges with `q <= x` is k exactly on `[q_{k−1}, q_k)`. So under EvenOdd the
+//! inside pixels are the union of the pairs `[q_{2j}, q_{2j+1})`; under NonZero they are the
+//! pairs of consecutive *boundaries*, the edges where the running winding turns zero or
+//! non-zero (gathered without branches). Empty pairs are skipped and pairs that touch are
+//! merged, so the emitted runs are maximal. An odd count (edges right of the clip were
+//! dropped) closes the last run at the clip's right side.
 //!
 //! Invariants: pixel `(x, y)` is inside iff the fill rule holds for the winding sum of the
 //! covering edges with `q <= x`, i.e. `x_e <= 256·x`; spans are maximal, sorted by x,
@@ -27,8 +44,8 @@ use super::edge_table::{
 use super::FillRule;
 use crate::{RasterError, Rect, Span};
 
-/// One edge of the active edge list: its DDA state at the current scanline.
-#[derive(Debug, Clone, Copy)]
+/// One edge as the edge table holds it: its DDA state at its first scanline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ActiveEdge {
     /// First pixel column at or right of the crossing at the current scanline.
     pub q: i64,
@@ -50,60 +67,310 @@ impl ActiveEdge {
     /// Advances to the next scanline.
     #[inline(always)]
     pub fn step(&mut self) {
-        self.q += self.qs;
-        self.r -= self.rs;
-        if self.r < 0 {
-            self.r += self.d;
-            self.q += 1;
-        }
+        let (q, r) = dda_step(self.q, self.r, self.d, self.qs, self.rs);
+        self.q = q;
+        self.r = r;
     }
 }
 
-/// The active edge list: edges covering the current scanline, sorted by `q`.
-#[derive(Debug, Default, Clone)]
+/// One DDA step without a branch: `q += qs; r −= rs; if r < 0 { r += d; q += 1 }`.
+#[inline(always)]
+fn dda_step(q: i64, r: i64, d: i64, qs: i64, rs: i64) -> (i64, i64) {
+    let r = r - rs;
+    // All ones when r < 0 (the carry), else zero.
+    let carry = r >> 63;
+    (q + qs - carry, r + (d & carry))
+}
+
+/// The constant part of an active edge: its DDA increments, last row and winding.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EdgeSlope {
+    /// Denominator `D = 256·dy`.
+    pub d: i64,
+    /// Whole-pixel part of the per-scanline x step.
+    pub qs: i64,
+    /// Remainder part of the per-scanline x step, in `[0, D)`.
+    pub rs: i64,
+    /// Last scanline covered (inclusive); always a row of the clip, so it fits `i32`.
+    pub last: i32,
+    /// +1 or −1.
+    pub winding: i32,
+}
+
+/// The active edge list: the edges covering the current scanline, sorted by `q`, as a
+/// structure of arrays (see the module documentation).
+#[derive(Debug, Clone)]
 pub struct ActiveEdgeList {
-    /// The edges, sorted by `q` after [`ActiveEdgeList::sort`].
-    pub edges: Vec<ActiveEdge>,
+    /// Crossing columns, sorted ascending.
+    q: Vec<i64>,
+    /// DDA remainders, in the order of `q`.
+    r: Vec<i64>,
+    /// Per-edge constants, in the order of `q`.
+    slope: Vec<EdgeSlope>,
+    /// The smallest `last` in the list (`i64::MAX` when empty): the next row where an edge
+    /// retires.
+    next_retire: i64,
+    /// Edges being merged in, sorted by `q` before the merge.
+    incoming: Vec<ActiveEdge>,
+    /// Scratch: the NonZero boundaries of the current row.
+    bounds: Vec<i64>,
+}
+
+impl Default for ActiveEdgeList {
+    fn default() -> Self {
+        Self {
+            q: Vec::new(),
+            r: Vec::new(),
+            slope: Vec::new(),
+            next_retire: i64::MAX,
+            incoming: Vec::new(),
+            bounds: Vec::new(),
+        }
+    }
 }
 
 impl ActiveEdgeList {
-    /// Insertion sort by `q`: linear when the list is nearly sorted, as it is between
-    /// neighbouring scanlines.
+    /// An empty list.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Empties the list, keeping its allocations.
+    pub fn clear(&mut self) {
+        self.q.clear();
+        self.r.clear();
+        self.slope.clear();
+        self.incoming.clear();
+        self.next_retire = i64::MAX;
+    }
+
+    /// Number of active edges.
     #[inline]
-    pub fn sort(&mut self) {
-        let e = &mut self.edges;
-        for i in 1..e.len() {
-            // The common case, already in order, compares one field and copies nothing:
-            // copying the whole edge here right after `retire_and_step` wrote it field by
-            // field stalls on store forwarding (measured: 60 % of an aliased rect fill).
-            if e[i - 1].q <= e[i].q {
-                continue;
-            }
-            let cur = e[i];
-            let mut j = i;
-            while j > 0 && e[j - 1].q > cur.q {
-                e[j] = e[j - 1];
-                j -= 1;
-            }
-            e[j] = cur;
+    pub fn len(&self) -> usize {
+        self.q.len()
+    }
+
+    /// True when no edge is active.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.q.is_empty()
+    }
+
+    /// The crossing columns at the current scanline, sorted.
+    #[inline]
+    pub fn crossings(&self) -> &[i64] {
+        &self.q
+    }
+
+    /// The active edges in list order, as edge records (for tests and traces).
+    pub fn edges(&self) -> impl Iterator<Item = ActiveEdge> + '_ {
+        self.q
+            .iter()
+            .zip(&self.r)
+            .zip(&self.slope)
+            .map(|((&q, &r), s)| ActiveEdge {
+                q,
+                r,
+                d: s.d,
+                qs: s.qs,
+                rs: s.rs,
+                last: s.last as i64,
+                winding: s.winding,
+            })
+    }
+
+    /// Queues an edge to be merged by [`ActiveEdgeList::merge_incoming`]. Its `last` must
+    /// fit in `i32` (rows of a clip always do).
+    #[inline]
+    pub fn queue(&mut self, e: ActiveEdge) {
+        self.incoming.push(e);
+    }
+
+    /// Merges the queued edges into the sorted list: the queue is sorted by `q` (stable)
+    /// and merged from the back, so a bucket of k edges into a list of n costs
+    /// O(n + k log k), not the O(n·k) of inserting one by one. Ties keep the listed edges
+    /// before the new ones.
+    #[inline]
+    pub fn merge_incoming(&mut self) {
+        if !self.incoming.is_empty() {
+            self.merge_queue();
         }
     }
 
-    /// Removes the edges whose last scanline is `y` and steps the rest to `y + 1`.
+    #[inline(never)]
+    fn merge_queue(&mut self) {
+        self.incoming.sort_by_key(|e| e.q);
+        let n = self.q.len();
+        let k = self.incoming.len();
+        let filler = EdgeSlope {
+            d: 1,
+            qs: 0,
+            rs: 0,
+            last: 0,
+            winding: 0,
+        };
+        self.q.resize(n + k, 0);
+        self.r.resize(n + k, 0);
+        self.slope.resize(n + k, filler);
+        if self.bounds.len() < n + k {
+            self.bounds.resize(n + k, 0);
+        }
+        let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
+        let mut i = n;
+        let mut out = n + k;
+        for e in self.incoming.drain(..).rev() {
+            while i > 0 && q[i - 1] > e.q {
+                i -= 1;
+                out -= 1;
+                q[out] = q[i];
+                r[out] = r[i];
+                slope[out] = slope[i];
+            }
+            out -= 1;
+            q[out] = e.q;
+            r[out] = e.r;
+            debug_assert!(e.last >= i32::MIN as i64 && e.last <= i32::MAX as i64);
+            slope[out] = EdgeSlope {
+                d: e.d,
+                qs: e.qs,
+                rs: e.rs,
+                last: e.last as i32,
+                winding: e.winding,
+            };
+            self.next_retire = self.next_retire.min(e.last);
+        }
+    }
+
+    /// Insertion sort by `q` (stable): linear when the list is nearly sorted, as it is
+    /// between neighbouring scanlines, where each swap is one crossing of two edges.
+    #[inline(never)]
+    pub fn sort(&mut self) {
+        let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
+        for i in 1..q.len() {
+            if q[i - 1] <= q[i] {
+                continue;
+            }
+            let (cq, cr, cs) = (q[i], r[i], slope[i]);
+            let mut j = i;
+            while j > 0 && q[j - 1] > cq {
+                q[j] = q[j - 1];
+                r[j] = r[j - 1];
+                slope[j] = slope[j - 1];
+                j -= 1;
+            }
+            q[j] = cq;
+            r[j] = cr;
+            slope[j] = cs;
+        }
+    }
+
+    /// Removes the edges whose last scanline is `y` or earlier (keeping the order). Costs
+    /// nothing on rows before the next retirement.
     #[inline]
-    pub fn retire_and_step(&mut self, y: i64) {
-        // `retain_mut` by hand: one pass, no per-element closure bookkeeping.
-        let e = &mut self.edges;
+    pub fn retire(&mut self, y: i64) {
+        if y >= self.next_retire {
+            self.compact(y);
+        }
+    }
+
+    #[inline(never)]
+    fn compact(&mut self, y: i64) {
+        let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
         let mut k = 0;
-        for i in 0..e.len() {
-            let mut cur = e[i];
-            if cur.last > y {
-                cur.step();
-                e[k] = cur;
+        let mut next = i64::MAX;
+        for i in 0..q.len() {
+            let s = slope[i];
+            if s.last as i64 > y {
+                q[k] = q[i];
+                r[k] = r[i];
+                slope[k] = s;
+                next = next.min(s.last as i64);
                 k += 1;
             }
         }
-        e.truncate(k);
+        q.truncate(k);
+        r.truncate(k);
+        slope.truncate(k);
+        self.next_retire = next;
+    }
+
+    /// Steps every edge to the next scanline and restores the order by `q` when a step
+    /// made two edges cross.
+    #[inline]
+    pub fn step(&mut self) {
+        let mut prev = i64::MIN;
+        let mut disorder = false;
+        for ((q, r), s) in self.q.iter_mut().zip(self.r.iter_mut()).zip(&self.slope) {
+            let (nq, nr) = dda_step(*q, *r, s.d, s.qs, s.rs);
+            *q = nq;
+            *r = nr;
+            disorder |= nq < prev;
+            prev = nq;
+        }
+        if disorder {
+            self.sort();
+        }
+    }
+
+    /// Emits the maximal inside runs of the current (sorted) list on row `y`, clipped to
+    /// `[cx0, cx1)`. `EVEN_ODD` selects the fill rule at compile time.
+    #[inline]
+    pub fn emit_row<const EVEN_ODD: bool>(
+        &mut self,
+        y: i64,
+        cx0: i64,
+        cx1: i64,
+        emit: &mut impl FnMut(Span),
+    ) {
+        if EVEN_ODD {
+            emit_pairs(&self.q, y as i32, cx0, cx1, emit);
+        } else {
+            // The boundaries are the edges where the winding turns zero or non-zero; each
+            // crossing is written and the write position advances only at a boundary.
+            let n = self.q.len();
+            let b = &mut self.bounds[..n];
+            let mut wind: i64 = 0;
+            let mut m = 0usize;
+            for (&x, s) in self.q.iter().zip(&self.slope) {
+                let w0 = wind;
+                wind += s.winding as i64;
+                b[m] = x;
+                // m never exceeds the number of edges read so far: the writes stay in b.
+                m += ((w0 == 0) != (wind == 0)) as usize;
+            }
+            emit_pairs(&self.bounds[..m], y as i32, cx0, cx1, emit);
+        }
+    }
+}
+
+/// Emits the runs `[b_0, b_1), [b_2, b_3), …` (an odd last `b` runs to `cx1`), clipped to
+/// `[cx0, cx1)`, merging runs that touch and skipping empty ones. `b` must be sorted.
+///
+/// Runs are merged on the unclipped values (a run ending where the next begins, or an empty
+/// run between two that touch it), then clipped: the same result as clipping first and
+/// merging after, with a single call of `emit`.
+#[inline(always)]
+fn emit_pairs(b: &[i64], y: i32, cx0: i64, cx1: i64, emit: &mut impl FnMut(Span)) {
+    let n = b.len();
+    // b_k, with b_n standing for the clip's right side (read only when n is odd).
+    let at = |k: usize| if k < n { b[k] } else { cx1 };
+    let mut k = 0;
+    while k < n {
+        let a = b[k];
+        let mut e = at(k + 1);
+        k += 2;
+        while k < n && b[k] == e {
+            e = at(k + 1);
+            k += 2;
+        }
+        let (a, e) = (a.max(cx0), e.min(cx1));
+        if a < e {
+            emit(Span {
+                y,
+                x0: a as i32,
+                x1: e as i32,
+            });
+        }
     }
 }
 
@@ -216,26 +483,20 @@ impl ScanlineFiller {
         });
 
         let ael = &mut self.ael;
-        ael.edges.clear();
+        ael.clear();
         for y in ry0..ry1 {
             let rel = (y - ry0) as usize;
-            let mut added = false;
             for e in table.bucket(rel) {
-                ael.edges.push(*e);
-                added = true;
+                ael.queue(*e);
             }
-            // The fused pass below leaves the list sorted for the next scanline, so only a
-            // merged bucket can put it out of order.
-            if added {
-                ael.sort();
-            }
+            ael.merge_incoming();
             match rule {
-                FillRule::NonZero => {
-                    emit_row_and_step::<false>(&mut ael.edges, y, cx0, cx1, &mut emit)
-                }
-                FillRule::EvenOdd => {
-                    emit_row_and_step::<true>(&mut ael.edges, y, cx0, cx1, &mut emit)
-                }
+                FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut emit),
+                FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut emit),
+            }
+            ael.retire(y);
+            if y + 1 < ry1 {
+                ael.step();
             }
         }
         Ok(())
@@ -253,185 +514,142 @@ impl ScanlineFiller {
     }
 }
 
-/// Walks one sorted scanline `y` of active edges and emits its maximal inside runs,
-/// clipped to `[cx0, cx1)`; in the same pass, drops the edges whose last scanline is `y`,
-/// steps the others to `y + 1` and keeps them sorted by `q` (each stepped edge is
-/// insertion-sorted into the already written prefix, which lies wholly behind the read
-/// position, so no unread edge is overwritten). `EVEN_ODD` selects the fill rule at
-/// compile time.
-///
-/// This is the walk `emit_row` followed by [`ActiveEdgeList::retire_and_step`] and
-/// [`ActiveEdgeList::sort`], in one pass over the list instead of three (the unit test
-/// below checks that on random lists with ties, crossings and retirements).
-#[inline]
-fn emit_row_and_step<const EVEN_ODD: bool>(
-    edges: &mut Vec<ActiveEdge>,
-    y: i64,
-    cx0: i64,
-    cx1: i64,
-    emit: &mut impl FnMut(Span),
-) {
-    let yi = y as i32;
-    let n = edges.len();
-    let e = edges.as_mut_slice();
-    let mut wind: i64 = 0;
-    let mut inside = false;
-    let mut start = 0i64;
-    let mut kept = 0usize;
-    let mut i = 0usize;
-    while i < n {
-        let x = e[i].q;
-        while i < n && e[i].q == x {
-            let mut cur = e[i];
-            i += 1;
-            wind += cur.winding as i64;
-            if cur.last > y {
-                cur.step();
-                if kept == i - 1 && (kept == 0 || e[kept - 1].q <= cur.q) {
-                    // The common case: nothing retired before it and still in order, so the
-                    // edge stays where it is and only its moving state is written back.
-                    e[kept].q = cur.q;
-                    e[kept].r = cur.r;
-                } else {
-                    let mut j = kept;
-                    while j > 0 && e[j - 1].q > cur.q {
-                        e[j] = e[j - 1];
-                        j -= 1;
-                    }
-                    e[j] = cur;
-                }
-                kept += 1;
-            }
-        }
-        let now = if EVEN_ODD { wind & 1 != 0 } else { wind != 0 };
-        if now != inside {
-            if now {
-                start = x;
-            } else {
-                push_clipped(start, x, yi, cx0, cx1, emit);
-            }
-            inside = now;
-        }
-    }
-    if inside {
-        // Only when edges right of the clip were dropped: the run reaches the clip's end.
-        push_clipped(start, cx1, yi, cx0, cx1, emit);
-    }
-    edges.truncate(kept);
-}
-
-/// Walks one sorted scanline of active edges and emits its maximal inside runs, clipped to
-/// `[cx0, cx1)`. `EVEN_ODD` selects the fill rule at compile time. (The sweep uses the
-/// fused [`emit_row_and_step`]; this unfused walk is its reference in the tests.)
-#[cfg(test)]
-fn emit_row<const EVEN_ODD: bool>(
-    edges: &[ActiveEdge],
-    y: i32,
-    cx0: i64,
-    cx1: i64,
-    emit: &mut impl FnMut(Span),
-) {
-    let mut wind: i64 = 0;
-    let mut inside = false;
-    let mut start = 0i64;
-    let mut i = 0;
-    let n = edges.len();
-    while i < n {
-        let x = edges[i].q;
-        while i < n && edges[i].q == x {
-            wind += edges[i].winding as i64;
-            i += 1;
-        }
-        let now = if EVEN_ODD { wind & 1 != 0 } else { wind != 0 };
-        if now != inside {
-            if now {
-                start = x;
-            } else {
-                push_clipped(start, x, y, cx0, cx1, emit);
-            }
-            inside = now;
-        }
-    }
-    if inside {
-        push_clipped(start, cx1, y, cx0, cx1, emit);
-    }
-}
-
-#[inline(always)]
-fn push_clipped(a: i64, b: i64, y: i32, cx0: i64, cx1: i64, emit: &mut impl FnMut(Span)) {
-    let a = a.max(cx0);
-    let b = b.min(cx1);
-    if a < b {
-        emit(Span {
-            y,
-            x0: a as i32,
-            x1: b as i32,
-        });
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
-    fn key(e: &ActiveEdge) -> (i64, i64, i64, i64, i64, i64, i32) {
-        (e.q, e.r, e.d, e.qs, e.rs, e.last, e.winding)
+    fn random_edge(rng: &mut Pcg64, y: i64) -> ActiveEdge {
+        let d = rng.gen_range(1..2000i64);
+        ActiveEdge {
+            q: rng.gen_range(-6..10),
+            r: rng.gen_range(0..d),
+            d,
+            qs: rng.gen_range(-4..5),
+            rs: rng.gen_range(0..d),
+            last: rng.gen_range(y..y + 3),
+            winding: if rng.gen() { 1 } else { -1 },
+        }
     }
 
-    /// The fused walk-retire-step-sort pass equals the three separate passes (spans and
-    /// the resulting list, order included) on random sorted lists with many equal `q`,
-    /// edges crossing between rows, and edges retiring at the row.
-    #[test]
-    fn fused_row_pass_equals_separate_passes() {
-        let mut rng = Pcg64::seed_from_u64(31);
-        for case in 0..20_000 {
-            let n = rng.gen_range(0..12);
-            let y = 5i64;
-            let mut edges: Vec<ActiveEdge> = (0..n)
-                .map(|_| {
-                    let d = rng.gen_range(1..2000i64);
-                    ActiveEdge {
-                        q: rng.gen_range(-6..10),
-                        r: rng.gen_range(0..d),
-                        d,
-                        qs: rng.gen_range(-4..5),
-                        rs: rng.gen_range(0..d),
-                        last: rng.gen_range(y..y + 3),
-                        winding: if rng.gen() { 1 } else { -1 },
-                    }
-                })
-                .collect();
-            edges.sort_by_key(|e| e.q);
-            let (cx0, cx1) = (rng.gen_range(-8..3), rng.gen_range(3..12));
-            for even_odd in [false, true] {
-                let mut a_spans = Vec::new();
-                let mut a = ActiveEdgeList {
-                    edges: edges.clone(),
-                };
-                let mut push = |s: Span| a_spans.push(s);
-                if even_odd {
-                    emit_row::<true>(&a.edges, y as i32, cx0, cx1, &mut push);
-                } else {
-                    emit_row::<false>(&a.edges, y as i32, cx0, cx1, &mut push);
-                }
-                a.retire_and_step(y);
-                a.sort();
-                let mut b_spans = Vec::new();
-                let mut b = edges.clone();
-                let mut push = |s: Span| b_spans.push(s);
-                if even_odd {
-                    emit_row_and_step::<true>(&mut b, y, cx0, cx1, &mut push);
-                } else {
-                    emit_row_and_step::<false>(&mut b, y, cx0, cx1, &mut push);
-                }
-                assert_eq!(a_spans, b_spans, "case {case}");
-                let ka: Vec<_> = a.edges.iter().map(key).collect();
-                let kb: Vec<_> = b.iter().map(key).collect();
-                assert_eq!(ka, kb, "case {case}");
-                assert!(kb.windows(2).all(|w| w[0].0 <= w[1].0));
+    /// The runs of one row by the definition: pixel x is inside when the fill rule holds
+    /// for the winding sum of the edges with `q <= x`; maximal runs of inside pixels of
+    /// `[cx0, cx1)`.
+    fn runs_by_definition(
+        edges: &[ActiveEdge],
+        even_odd: bool,
+        y: i32,
+        cx0: i64,
+        cx1: i64,
+    ) -> Vec<Span> {
+        let mut out: Vec<Span> = Vec::new();
+        for x in cx0..cx1 {
+            let (mut w, mut c) = (0i64, 0i64);
+            for e in edges.iter().filter(|e| e.q <= x) {
+                w += e.winding as i64;
+                c += 1;
+            }
+            let inside = if even_odd { c & 1 != 0 } else { w != 0 };
+            if !inside {
+                continue;
+            }
+            match out.last_mut() {
+                Some(s) if s.x1 as i64 == x => s.x1 += 1,
+                _ => out.push(Span {
+                    y,
+                    x0: x as i32,
+                    x1: x as i32 + 1,
+                }),
             }
         }
+        out
+    }
+
+    /// Row walk, merge, retirement, DDA step and re-sort against the definitions, on
+    /// random lists with many equal `q` (ties), odd counts, edges crossing between rows and
+    /// edges retiring at the row.
+    #[test]
+    fn row_pass_matches_definitions() {
+        let mut rng = Pcg64::seed_from_u64(31);
+        for case in 0..20_000 {
+            let y = 5i64;
+            let n = rng.gen_range(0..12);
+            let k = rng.gen_range(0..5);
+            let old: Vec<ActiveEdge> = {
+                let mut v: Vec<ActiveEdge> = (0..n).map(|_| random_edge(&mut rng, y)).collect();
+                v.sort_by_key(|e| e.q);
+                v
+            };
+            let new: Vec<ActiveEdge> = (0..k).map(|_| random_edge(&mut rng, y)).collect();
+            let mut ael = ActiveEdgeList::new();
+            for e in &old {
+                ael.queue(*e);
+            }
+            ael.merge_incoming();
+            for e in &new {
+                ael.queue(*e);
+            }
+            ael.merge_incoming();
+            // Merged = stable sort of the old list followed by the new edges.
+            let mut want: Vec<ActiveEdge> = old.iter().chain(&new).copied().collect();
+            want.sort_by_key(|e| e.q);
+            assert_eq!(ael.edges().collect::<Vec<_>>(), want, "merge, case {case}");
+
+            let (cx0, cx1) = (rng.gen_range(-8..3), rng.gen_range(3..12));
+            for even_odd in [false, true] {
+                let mut got = Vec::new();
+                let mut push = |s: Span| got.push(s);
+                if even_odd {
+                    ael.emit_row::<true>(y, cx0, cx1, &mut push);
+                } else {
+                    ael.emit_row::<false>(y, cx0, cx1, &mut push);
+                }
+                let def = runs_by_definition(&want, even_odd, y as i32, cx0, cx1);
+                assert_eq!(got, def, "case {case}, even_odd {even_odd}");
+            }
+
+            ael.retire(y);
+            ael.step();
+            let mut stepped: Vec<ActiveEdge> = want
+                .iter()
+                .filter(|e| e.last > y)
+                .map(|e| {
+                    // The DDA step with the branch, as the module documentation states it.
+                    let mut e = *e;
+                    e.q += e.qs;
+                    e.r -= e.rs;
+                    if e.r < 0 {
+                        e.r += e.d;
+                        e.q += 1;
+                    }
+                    e
+                })
+                .collect();
+            stepped.sort_by_key(|e| e.q);
+            assert_eq!(
+                ael.edges().collect::<Vec<_>>(),
+                stepped,
+                "step, case {case}"
+            );
+            assert!(ael.crossings().windows(2).all(|w| w[0] <= w[1]));
+        }
+    }
+
+    /// A bucket of many edges merges in O(n + k log k) and stays sorted.
+    #[test]
+    fn large_bucket_merges_sorted() {
+        let mut rng = Pcg64::seed_from_u64(5);
+        let mut ael = ActiveEdgeList::new();
+        for _ in 0..3 {
+            for _ in 0..5000 {
+                let mut e = random_edge(&mut rng, 0);
+                e.q = rng.gen_range(-1_000_000..1_000_000);
+                ael.queue(e);
+            }
+            ael.merge_incoming();
+            assert!(ael.crossings().windows(2).all(|w| w[0] <= w[1]));
+        }
+        assert_eq!(ael.len(), 15_000);
     }
 }

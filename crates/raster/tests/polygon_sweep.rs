@@ -1,0 +1,98 @@
+//! The active-edge sweep on polygons large enough to exercise it: many edges active at
+//! once, buckets merged into a long list, edges crossing (re-sorts) and retiring on the same
+//! rows, odd edge counts from edges dropped right of the clip, and edges left of the clip
+//! turned vertical. Checked pixel by pixel against the exact rational point-in-polygon
+//! oracle on the snapped vertices, and span by span for maximality.
+
+mod fill_oracle;
+
+use fill_oracle::{oracle_mask, spans_mask};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use scanray_raster::{polygon_spans, FillRule, Rect, Span};
+
+fn check(contours: &[Vec<[f64; 2]>], rule: FillRule, clip: Rect) {
+    let spans = polygon_spans(contours, rule, clip).unwrap();
+    // Sorted by (y, x), non-empty, inside the clip, and maximal (two spans of a row never
+    // touch).
+    for s in &spans {
+        assert!(s.x0 < s.x1 && s.x0 >= clip.x0 && s.x1 <= clip.x1);
+        assert!(s.y >= clip.y0 && s.y < clip.y1);
+    }
+    for w in spans.windows(2) {
+        let (a, b): (&Span, &Span) = (&w[0], &w[1]);
+        assert!(a.y < b.y || (a.y == b.y && a.x1 < b.x0), "{a:?} then {b:?}");
+    }
+    let got = spans_mask(&spans, clip);
+    let want = oracle_mask(contours, rule, clip);
+    if got != want {
+        let w = clip.width() as usize;
+        let i = got.iter().zip(&want).position(|(a, b)| a != b).unwrap();
+        panic!(
+            "{rule:?} mismatch at pixel ({}, {}): got {} want {}; contours {contours:?}",
+            clip.x0 + (i % w) as i32,
+            clip.y0 + (i / w) as i32,
+            got[i],
+            want[i]
+        );
+    }
+}
+
+/// A coordinate on a coarse grid (many equal crossings and shared rows) or anywhere.
+fn coord(rng: &mut Pcg64, lo: f64, hi: f64) -> f64 {
+    match rng.gen_range(0..4) {
+        0 => (rng.gen_range(lo..hi) * 2.0).round() / 2.0,
+        1 => (rng.gen_range(lo..hi) * 256.0).round() / 256.0 + 0.5 / 256.0,
+        _ => rng.gen_range(lo..hi),
+    }
+}
+
+#[test]
+fn random_many_edge_polygons_match_oracle() {
+    let mut rng = Pcg64::seed_from_u64(11);
+    for case in 0..60 {
+        let nc = rng.gen_range(1..=3);
+        let contours: Vec<Vec<[f64; 2]>> = (0..nc)
+            .map(|_| {
+                let n = rng.gen_range(10..=48);
+                (0..n)
+                    .map(|_| [coord(&mut rng, -20.0, 100.0), coord(&mut rng, -10.0, 90.0)])
+                    .collect()
+            })
+            .collect();
+        // The whole polygon, and clips that cut it on every side.
+        let clips = [
+            Rect::new(-24, -12, 104, 92),
+            Rect::new(10, 5, 60, 70),
+            Rect::new(
+                rng.gen_range(-5..40),
+                rng.gen_range(-5..40),
+                rng.gen_range(41..90),
+                rng.gen_range(41..90),
+            ),
+        ];
+        for clip in clips {
+            for rule in [FillRule::EvenOdd, FillRule::NonZero] {
+                check(&contours, rule, clip);
+            }
+        }
+        let _ = case;
+    }
+}
+
+/// Stars: every edge crosses many others, so the list is re-sorted on most rows.
+#[test]
+fn stars_with_many_crossings_match_oracle() {
+    for (n, k) in [(7usize, 3usize), (11, 4), (17, 8), (31, 13)] {
+        let c: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let t = (i * k) as f64 * std::f64::consts::TAU / n as f64;
+                [40.0 + 37.3 * t.cos(), 40.0 + 36.1 * t.sin()]
+            })
+            .collect();
+        for rule in [FillRule::EvenOdd, FillRule::NonZero] {
+            check(std::slice::from_ref(&c), rule, Rect::new(0, 0, 80, 80));
+            check(std::slice::from_ref(&c), rule, Rect::new(20, 10, 50, 70));
+        }
+    }
+}

@@ -581,7 +581,8 @@ mod tests {
     use super::*;
     use crate::accel::build::{build, BuildParams, PrimRef};
     use crate::accel::simd::{
-        intersect8, intersect8_stream, occluded8, occluded8_stream, Scalar4, Scalar8,
+        intersect8_isa, intersect8_stream_isa, occluded8_isa, occluded8_stream_isa, Isa, Scalar4,
+        Scalar8,
     };
     use glam::{Vec3A, Vec4};
     use rand::{Rng, SeedableRng};
@@ -663,34 +664,37 @@ mod tests {
             assert!(n < 70 || want.iter().any(|h| h.is_hit()));
             let mut out = vec![Hit32::MISS; rays.len()];
             let mut occ = vec![false; rays.len()];
-            intersect8(&b, &rays, &mut out, &mut st);
-            assert_eq!(out, want, "dispatched one-ray traversal, n = {n}");
-            intersect8_stream(&b, &rays, &mut out);
-            assert_eq!(out, want, "dispatched stream, n = {n}");
             b.intersect_stream::<Scalar8, Vec4>(&rays, &mut out);
             assert_eq!(out, want, "scalar-node stream, n = {n}");
-            occluded8(&b, &rays, &mut occ, &mut st2);
-            assert_eq!(occ, want_occ, "dispatched any-hit, n = {n}");
-            occluded8_stream(&b, &rays, &mut occ);
-            assert_eq!(occ, want_occ, "dispatched any-hit stream, n = {n}");
             b.occluded_stream::<Scalar8, Scalar4>(&rays, &mut occ);
             assert_eq!(occ, want_occ, "scalar any-hit stream, n = {n}");
-            // Batches around the number of rays in flight: launch, retire and refill.
-            for len in [
-                1,
-                IN_FLIGHT - 1,
-                IN_FLIGHT,
-                IN_FLIGHT + 1,
-                2 * IN_FLIGHT + 3,
-            ] {
-                intersect8_stream(&b, &rays[..len], &mut out[..len]);
-                assert_eq!(out[..len], want[..len], "stream of {len} rays, n = {n}");
-                occluded8_stream(&b, &rays[..len], &mut occ[..len]);
-                assert_eq!(
-                    occ[..len],
-                    want_occ[..len],
-                    "any-hit stream of {len}, n = {n}"
-                );
+            // Every backend this CPU has (the others fall back, and are tested where run).
+            for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
+                intersect8_isa(isa, &b, &rays, &mut out, &mut st);
+                assert_eq!(out, want, "{isa:?} one-ray traversal, n = {n}");
+                intersect8_stream_isa(isa, &b, &rays, &mut out);
+                assert_eq!(out, want, "{isa:?} stream, n = {n}");
+                occluded8_isa(isa, &b, &rays, &mut occ, &mut st2);
+                assert_eq!(occ, want_occ, "{isa:?} any-hit, n = {n}");
+                occluded8_stream_isa(isa, &b, &rays, &mut occ);
+                assert_eq!(occ, want_occ, "{isa:?} any-hit stream, n = {n}");
+                // Batches around the number of rays in flight: launch, retire and refill.
+                for len in [
+                    1,
+                    IN_FLIGHT - 1,
+                    IN_FLIGHT,
+                    IN_FLIGHT + 1,
+                    2 * IN_FLIGHT + 3,
+                ] {
+                    intersect8_stream_isa(isa, &b, &rays[..len], &mut out[..len]);
+                    assert_eq!(out[..len], want[..len], "{isa:?} stream of {len}, n = {n}");
+                    occluded8_stream_isa(isa, &b, &rays[..len], &mut occ[..len]);
+                    assert_eq!(
+                        occ[..len],
+                        want_occ[..len],
+                        "{isa:?} any-hit stream of {len}, n = {n}"
+                    );
+                }
             }
         }
     }

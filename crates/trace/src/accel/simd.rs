@@ -5,16 +5,23 @@
 //!   that have it (runtime-detected with `is_x86_feature_detected!`) and [`Scalar8`]
 //!   (plain `[f32; 8]` loops) everywhere else.
 //!
+//! The batch entry points exist at three levels ([`Isa`]): the scalar fallback, the AVX2
+//! kernels, and the very same AVX2 kernels compiled with AVX-512 (F, VL, BW, DQ) enabled.
+//! The last uses no 512-bit arithmetic and the same IEEE operations; what it gains is the
+//! encoding: 32 vector registers instead of 16 (fewer spills of the per-ray constants) and
+//! compares into mask registers. [`Isa::current`] picks the best level the CPU has.
+//!
 //! Every traversal and leaf kernel is generic over these traits, so all backends run the
 //! very same algorithm; tests assert bit-identical results (`Accel::intersect1` against
-//! `Accel::intersect1_scalar`). All operations are IEEE single precision without fused
-//! multiply-add, and `min`/`max` follow SSE's rule (`a < b ? a : b`), so backends agree
-//! exactly.
+//! `Accel::intersect1_scalar`, and every level against the scalar reference in
+//! `bvh8::tests`). All operations are IEEE single precision without fused multiply-add,
+//! and `min`/`max` follow SSE's rule (`a < b ? a : b`), so backends agree exactly.
 //!
 //! This is the crate's one fenced `unsafe` module: the AVX2 backend calls `core::arch`
 //! intrinsics. Soundness: the `Avx8` type is private to this module, and it is only used
-//! inside `#[target_feature(enable = "avx2")]` functions that are only called after
-//! `is_x86_feature_detected!("avx2")` returned true ([`intersect8`], [`occluded8`]).
+//! inside `#[target_feature]` functions (`avx2`, or `avx2` plus the AVX-512 subsets) that
+//! are only called with a level [`Isa::usable`] returned, i.e. after
+//! `is_x86_feature_detected!` confirmed every one of those features.
 //!
 //! Invariant: kernels never feed NaN to `min`/`max` (SSE's `minps` is not symmetric in NaN),
 //! which the callers guarantee by clamping inverse directions to finite values.
@@ -329,96 +336,199 @@ mod avx {
         }
     }
 
-    /// Closest hits with AVX2 node tests.
-    ///
-    /// # Safety
-    /// The CPU must support AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn intersect(
-        bvh: &Bvh8,
-        rays: &[Ray32],
-        out: &mut [Hit32],
-        stack: &mut Vec<(u32, f32)>,
-    ) {
-        for (r, o) in rays.iter().zip(out.iter_mut()) {
-            *o = bvh.intersect_with::<Avx8, Vec4>(r, stack);
+    /// The batch entry points, compiled once per instruction set: `$feat` is the
+    /// `target_feature` list, and the functions may only be called on a CPU that has it.
+    macro_rules! entry_points {
+        ($m:ident, $feat:literal) => {
+            pub(super) mod $m {
+                use super::{Avx8, Bvh8, Hit32, Ray32, Vec4};
+
+                /// Closest hits, one ray at a time.
+                ///
+                /// # Safety
+                /// The CPU must support the module's target features.
+                #[target_feature(enable = $feat)]
+                pub(in super::super) unsafe fn intersect(
+                    bvh: &Bvh8,
+                    rays: &[Ray32],
+                    out: &mut [Hit32],
+                    stack: &mut Vec<(u32, f32)>,
+                ) {
+                    for (r, o) in rays.iter().zip(out.iter_mut()) {
+                        *o = bvh.intersect_with::<Avx8, Vec4>(r, stack);
+                    }
+                }
+
+                /// Closest hits of a batch, several rays in flight.
+                ///
+                /// # Safety
+                /// The CPU must support the module's target features.
+                #[target_feature(enable = $feat)]
+                pub(in super::super) unsafe fn intersect_stream(
+                    bvh: &Bvh8,
+                    rays: &[Ray32],
+                    out: &mut [Hit32],
+                ) {
+                    bvh.intersect_stream::<Avx8, Vec4>(rays, out);
+                }
+
+                /// Any-hit queries, one ray at a time.
+                ///
+                /// # Safety
+                /// The CPU must support the module's target features.
+                #[target_feature(enable = $feat)]
+                pub(in super::super) unsafe fn occluded(
+                    bvh: &Bvh8,
+                    rays: &[Ray32],
+                    out: &mut [bool],
+                    stack: &mut Vec<u32>,
+                ) {
+                    for (r, o) in rays.iter().zip(out.iter_mut()) {
+                        *o = bvh.occluded_with::<Avx8, Vec4>(r, stack);
+                    }
+                }
+
+                /// Any-hit queries of a batch, several rays in flight.
+                ///
+                /// # Safety
+                /// The CPU must support the module's target features.
+                #[target_feature(enable = $feat)]
+                pub(in super::super) unsafe fn occluded_stream(
+                    bvh: &Bvh8,
+                    rays: &[Ray32],
+                    out: &mut [bool],
+                ) {
+                    bvh.occluded_stream::<Avx8, Vec4>(rays, out);
+                }
+            }
+        };
+    }
+
+    entry_points!(avx2, "avx2");
+    // The same kernels with AVX-512 (VL) enabled: the same 256-bit IEEE operations, but 32
+    // vector registers and mask compares, so the node test's per-ray constants stay in
+    // registers.
+    entry_points!(avx512, "avx2,avx512f,avx512vl,avx512bw,avx512dq");
+}
+
+/// The instruction set of the fast lane backends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Isa {
+    /// The portable fallback ([`Scalar8`] node tests).
+    Scalar,
+    /// AVX2 node tests.
+    Avx2,
+    /// The AVX2 kernels compiled with AVX-512 (F, VL, BW, DQ) enabled.
+    Avx512,
+}
+
+impl Isa {
+    /// Every level, slowest first.
+    pub const ALL: [Isa; 3] = [Isa::Scalar, Isa::Avx2, Isa::Avx512];
+
+    /// True when this CPU can run the level.
+    pub fn available(self) -> bool {
+        match self {
+            Isa::Scalar => true,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                    && std::arch::is_x86_feature_detected!("avx512bw")
+                    && std::arch::is_x86_feature_detected!("avx512dq")
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
         }
     }
 
-    /// Closest hits of a batch with AVX2 node tests, several rays in flight.
-    ///
-    /// # Safety
-    /// The CPU must support AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn intersect_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32]) {
-        bvh.intersect_stream::<Avx8, Vec4>(rays, out);
+    /// The level queries use: the best available one, or a lower one named by the
+    /// environment variable `SCANRAY_ISA` (`scalar`, `avx2`, `avx512`; a diagnostic for
+    /// comparing backends, read once). Results never depend on it.
+    pub fn current() -> Isa {
+        static CURRENT: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *CURRENT.get_or_init(|| {
+            let best = Isa::ALL
+                .into_iter()
+                .rev()
+                .find(|i| i.available())
+                .unwrap_or(Isa::Scalar);
+            let asked = match std::env::var("SCANRAY_ISA").as_deref() {
+                Ok("scalar") => Isa::Scalar,
+                Ok("avx2") => Isa::Avx2,
+                _ => best,
+            };
+            asked.min(best)
+        })
     }
 
-    /// Any-hit queries of a batch with AVX2 node tests, several rays in flight.
-    ///
-    /// # Safety
-    /// The CPU must support AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn occluded_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [bool]) {
-        bvh.occluded_stream::<Avx8, Vec4>(rays, out);
-    }
-
-    /// Any-hit queries with AVX2 node tests.
-    ///
-    /// # Safety
-    /// The CPU must support AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn occluded(
-        bvh: &Bvh8,
-        rays: &[Ray32],
-        out: &mut [bool],
-        stack: &mut Vec<u32>,
-    ) {
-        for (r, o) in rays.iter().zip(out.iter_mut()) {
-            *o = bvh.occluded_with::<Avx8, Vec4>(r, stack);
-        }
+    /// `self` if the CPU can run it, else the best level it can (never above `self`).
+    pub fn usable(self) -> Isa {
+        Isa::ALL
+            .into_iter()
+            .rev()
+            .find(|i| *i <= self && i.available())
+            .unwrap_or(Isa::Scalar)
     }
 }
 
-/// True when the fast 8-lane backend (AVX2) is used on this CPU.
+/// True when the fast 8-lane backend (AVX2 or better) is used on this CPU.
 #[inline]
 pub fn has_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    Isa::current() >= Isa::Avx2
 }
 
-/// Closest hits of `rays` into `out` (same length), with the fastest node backend the CPU
-/// supports (AVX2, else [`Scalar8`]) and [`Vec4`] triangle packets.
+/// Closest hits of `rays` into `out` (same length), one ray at a time, with the fastest
+/// node backend the CPU supports ([`Isa::current`]) and [`Vec4`] triangle packets.
 #[inline]
 pub fn intersect8(bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32], stack: &mut Vec<(u32, f32)>) {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2() {
-        // SAFETY: AVX2 was detected on this CPU.
-        unsafe { avx::intersect(bvh, rays, out, stack) };
-        return;
-    }
-    for (r, o) in rays.iter().zip(out.iter_mut()) {
-        *o = bvh.intersect_with::<Scalar8, Vec4>(r, stack);
+    intersect8_isa(Isa::current(), bvh, rays, out, stack);
+}
+
+/// [`intersect8`] with the backend `isa` (or the best one below it this CPU has).
+pub fn intersect8_isa(
+    isa: Isa,
+    bvh: &Bvh8,
+    rays: &[Ray32],
+    out: &mut [Hit32],
+    stack: &mut Vec<(u32, f32)>,
+) {
+    match isa.usable() {
+        // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { avx::avx512::intersect(bvh, rays, out, stack) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { avx::avx2::intersect(bvh, rays, out, stack) },
+        _ => {
+            for (r, o) in rays.iter().zip(out.iter_mut()) {
+                *o = bvh.intersect_with::<Scalar8, Vec4>(r, stack);
+            }
+        }
     }
 }
 
-/// Any-hit queries of `rays` into `out`, with the fastest node backend (see [`intersect8`]).
+/// Any-hit queries of `rays` into `out`, one ray at a time (see [`intersect8`]).
 #[inline]
 pub fn occluded8(bvh: &Bvh8, rays: &[Ray32], out: &mut [bool], stack: &mut Vec<u32>) {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2() {
-        // SAFETY: AVX2 was detected on this CPU.
-        unsafe { avx::occluded(bvh, rays, out, stack) };
-        return;
-    }
-    for (r, o) in rays.iter().zip(out.iter_mut()) {
-        *o = bvh.occluded_with::<Scalar8, Vec4>(r, stack);
+    occluded8_isa(Isa::current(), bvh, rays, out, stack);
+}
+
+/// [`occluded8`] with the backend `isa` (or the best one below it this CPU has).
+pub fn occluded8_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [bool], stack: &mut Vec<u32>) {
+    match isa.usable() {
+        // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { avx::avx512::occluded(bvh, rays, out, stack) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { avx::avx2::occluded(bvh, rays, out, stack) },
+        _ => {
+            for (r, o) in rays.iter().zip(out.iter_mut()) {
+                *o = bvh.occluded_with::<Scalar8, Vec4>(r, stack);
+            }
+        }
     }
 }
 
@@ -449,23 +559,54 @@ pub fn prefetch<T>(x: &T, bytes: usize) {
 /// [`intersect8`]'s.
 #[inline]
 pub fn intersect8_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32]) {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2() {
-        // SAFETY: AVX2 was detected on this CPU.
-        unsafe { avx::intersect_stream(bvh, rays, out) };
-        return;
+    intersect8_stream_isa(Isa::current(), bvh, rays, out);
+}
+
+/// [`intersect8_stream`] with the backend `isa` (or the best one below it this CPU has).
+pub fn intersect8_stream_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32]) {
+    match isa.usable() {
+        // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { avx::avx512::intersect_stream(bvh, rays, out) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { avx::avx2::intersect_stream(bvh, rays, out) },
+        _ => bvh.intersect_stream::<Scalar8, Vec4>(rays, out),
     }
-    bvh.intersect_stream::<Scalar8, Vec4>(rays, out);
 }
 
 /// Any-hit queries of a batch, several rays interleaved (see [`intersect8_stream`]).
 #[inline]
 pub fn occluded8_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [bool]) {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2() {
-        // SAFETY: AVX2 was detected on this CPU.
-        unsafe { avx::occluded_stream(bvh, rays, out) };
-        return;
+    occluded8_stream_isa(Isa::current(), bvh, rays, out);
+}
+
+/// [`occluded8_stream`] with the backend `isa` (or the best one below it this CPU has).
+pub fn occluded8_stream_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [bool]) {
+    match isa.usable() {
+        // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { avx::avx512::occluded_stream(bvh, rays, out) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { avx::avx2::occluded_stream(bvh, rays, out) },
+        _ => bvh.occluded_stream::<Scalar8, Vec4>(rays, out),
     }
-    bvh.occluded_stream::<Scalar8, Vec4>(rays, out);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Isa;
+
+    #[test]
+    fn dispatch_only_picks_levels_the_cpu_has() {
+        assert!(Isa::Scalar.available());
+        for isa in Isa::ALL {
+            let u = isa.usable();
+            assert!(u <= isa && u.available(), "{isa:?} -> {u:?}");
+            if isa.available() {
+                assert_eq!(u, isa);
+            }
+        }
+        assert!(Isa::current().available());
+        assert_eq!(super::has_avx2(), Isa::current() >= Isa::Avx2);
+    }
 }

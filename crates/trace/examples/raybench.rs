@@ -1,0 +1,45 @@
+//! Profiling harness (not a benchmark of record): `raybench MESH RAYS.npy [reps] [occ]`
+//! loads a mesh and an N×6 f32 .npy of rays, builds, and runs the serial batch query
+//! `reps` times, printing each time.
+use scanray_trace::accel::{Accel, Ray32};
+use std::time::Instant;
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let mesh = scanray_mesh::load(&a[1]).unwrap();
+    let bytes = std::fs::read(&a[2]).unwrap();
+    let hl = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let data = &bytes[10 + hl..];
+    let rays: Vec<Ray32> = data
+        .chunks_exact(24)
+        .map(|c| {
+            let f = |i: usize| f32::from_le_bytes(c[i * 4..i * 4 + 4].try_into().unwrap());
+            Ray32::new([f(0), f(1), f(2)], [f(3), f(4), f(5)])
+        })
+        .collect();
+    let reps: usize = a.get(3).map_or(10, |s| s.parse().unwrap());
+    let occ = a.get(4).is_some_and(|s| s == "occ");
+    let t = Instant::now();
+    let accel = Accel::build(&mesh.positions, &mesh.indices).unwrap();
+    eprintln!("build {:.2} ms", t.elapsed().as_secs_f64() * 1e3);
+    let mut best = f64::MAX;
+    let mut sum = 0u64;
+    for _ in 0..reps {
+        let t = Instant::now();
+        if occ {
+            let o = accel.occluded_serial(&rays);
+            sum += o.iter().filter(|&&x| x).count() as u64;
+        } else {
+            let h = accel.intersect_serial(&rays);
+            sum += h.iter().filter(|x| x.is_hit()).count() as u64;
+        }
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    println!(
+        "{} rays, best {:.2} ms, {:.2} Mrays/s (hits {})",
+        rays.len(),
+        best * 1e3,
+        rays.len() as f64 / best / 1e6,
+        sum / reps as u64
+    );
+}

@@ -96,3 +96,23 @@ fn stars_with_many_crossings_match_oracle() {
         }
     }
 }
+
+/// Flat contours (all vertices on one row) cover no row and do not widen the sweep: two of
+/// them a billion pixels apart, with a small triangle, over the full `i32` clip, give just
+/// the triangle's spans, immediately.
+#[test]
+fn flat_contours_do_not_widen_the_sweep() {
+    let tri = vec![[0.0, 0.0], [6.0, 0.0], [0.0, 6.0]];
+    let contours = vec![
+        vec![[-1e9, -1e9], [1e9, -1e9], [0.0, -1e9]],
+        tri.clone(),
+        vec![[-1e9, 1e9], [5.0, 1e9], [1e9, 1e9]],
+    ];
+    let clip = Rect::new(i32::MIN, i32::MIN, i32::MAX, i32::MAX);
+    for rule in [FillRule::EvenOdd, FillRule::NonZero] {
+        let got = polygon_spans(&contours, rule, clip).unwrap();
+        let want = polygon_spans(&[tri.clone()], rule, clip).unwrap();
+        assert_eq!(got, want);
+        assert_eq!(got.len(), 6);
+    }
+}

@@ -199,7 +199,22 @@ impl ActiveEdgeList {
 
     #[inline(never)]
     fn merge_queue(&mut self) {
-        self.incoming.sort_by_key(|e| e.q);
+        // Buckets hold one or two edges at most vertices: an insertion sort skips the
+        // general sort's set-up; big buckets take the O(k log k) sort.
+        if self.incoming.len() <= 8 {
+            let inc = &mut self.incoming;
+            for i in 1..inc.len() {
+                let cur = inc[i];
+                let mut j = i;
+                while j > 0 && inc[j - 1].q > cur.q {
+                    inc[j] = inc[j - 1];
+                    j -= 1;
+                }
+                inc[j] = cur;
+            }
+        } else {
+            self.incoming.sort_by_key(|e| e.q);
+        }
         let n = self.q.len();
         let k = self.incoming.len();
         let filler = EdgeSlope {
@@ -408,16 +423,24 @@ impl ScanlineFiller {
             clip.x1 as i64,
             clip.y1 as i64,
         );
-        // Vertical extent of all edges, clipped: sizes the bucket array.
+        // Vertical extent of all edges, clipped: sizes the bucket array. The edges of a
+        // closed contour cover exactly the rows from its highest vertex to its lowest
+        // (`Edge::first_row` of the one, `Edge::last_row` of the other), so the vertices
+        // give the extent without forming the edges; flat contours cover nothing.
         let (mut ry0, mut ry1) = (i64::MAX, i64::MIN);
-        for_each_edge(&self.snapped, |e| {
-            let f = e.first_row().max(cy0);
-            let l = e.last_row().min(cy1 - 1);
-            if f <= l {
-                ry0 = ry0.min(f);
-                ry1 = ry1.max(l + 1);
+        for c in self.snapped.iter().filter(|c| c.len() >= 3) {
+            let (mut ymin, mut ymax) = (i64::MAX, i64::MIN);
+            for p in c {
+                ymin = ymin.min(p.y);
+                ymax = ymax.max(p.y);
             }
-        });
+            let f = div_ceil(ymin, SUBPIXEL).max(cy0);
+            let l = div_ceil(ymax, SUBPIXEL).min(cy1);
+            if f < l {
+                ry0 = ry0.min(f);
+                ry1 = ry1.max(l);
+            }
+        }
         if ry0 >= ry1 {
             return Ok(());
         }

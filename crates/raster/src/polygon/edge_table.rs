@@ -41,13 +41,33 @@ pub fn snap(v: f64) -> Result<i64, RasterError> {
         return Err(RasterError::NonFinite("polygon vertex"));
     }
     // Multiplying by 256 is exact in binary floating point, so this is the rounding of v·256.
-    let s = (v * SUBPIXEL as f64).round();
-    if s.abs() > MAX_SNAPPED as f64 {
+    let t = v * SUBPIXEL as f64;
+    // Far beyond the limit: out of range whatever the rounding (and kept out of the integer
+    // rounding below).
+    let s = if t.abs() < (1u64 << 60) as f64 {
+        round_half_away(t)
+    } else {
+        i64::MAX
+    };
+    if s.unsigned_abs() > MAX_SNAPPED as u64 {
         return Err(RasterError::OutOfRange(format!(
             "polygon vertex coordinate {v} exceeds ±2^40 pixels"
         )));
     }
-    Ok(s as i64)
+    Ok(s)
+}
+
+/// `t.round() as i64` (nearest, ties away from zero) for `|t| < 2^60`, without the C
+/// library's `round` call (baseline x86-64 has no rounding instruction). Exact: `i` is `t`
+/// truncated toward zero; when `|t| >= 1`, `i` and `t` are within a factor of two, so
+/// `t − i` is exact (Sterbenz), and when `|t| >= 2^52`, `t` is already an integer and
+/// `i as f64 == t`.
+#[inline]
+pub fn round_half_away(t: f64) -> i64 {
+    debug_assert!(t.abs() < (1u64 << 60) as f64);
+    let i = t as i64;
+    let f = t - i as f64;
+    i + (f >= 0.5) as i64 - (f <= -0.5) as i64
 }
 
 /// Snaps every vertex of every contour, checking all of them first (an error anywhere
@@ -246,6 +266,51 @@ mod tests {
             Err(RasterError::NonFinite(_))
         ));
         assert!(matches!(snap(1e300), Err(RasterError::OutOfRange(_))));
+    }
+
+    /// The integer rounding equals `f64::round` on ties, near-ties, tiny and huge values.
+    #[test]
+    fn integer_rounding_equals_f64_round() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(17);
+        let mut check = |t: f64| {
+            if t.abs() < (1u64 << 60) as f64 {
+                assert_eq!(round_half_away(t), t.round() as i64, "{t:e}");
+            }
+        };
+        for k in -2000..2000 {
+            let h = k as f64 + 0.5;
+            for t in [
+                h,
+                h.next_up(),
+                h.next_down(),
+                k as f64,
+                (k as f64).next_down(),
+            ] {
+                check(t);
+            }
+        }
+        for _ in 0..200_000 {
+            let e = rng.gen_range(-10..61);
+            let m: f64 = rng.gen_range(-1.0..1.0);
+            check(m * 2f64.powi(e));
+            let k = rng.gen_range(-(1i64 << 52)..(1i64 << 52)) as f64;
+            check(k + 0.5);
+            check(k);
+        }
+        for e in 50..61 {
+            for t in [2f64.powi(e), -(2f64.powi(e)), 2f64.powi(e).next_down()] {
+                check(t);
+            }
+        }
+        // The range limit is unchanged: ±2^48 units pass, one more fails.
+        let lim = MAX_SNAPPED as f64 / 256.0;
+        assert_eq!(snap(lim).unwrap(), MAX_SNAPPED);
+        assert_eq!(snap(-lim).unwrap(), -MAX_SNAPPED);
+        assert!(snap(lim + 1.0 / 256.0).is_err());
+        assert!(snap(lim + 0.4 / 256.0).is_ok());
+        assert!(snap(lim + 0.5 / 256.0).is_err());
+        assert!(snap(-1e18).is_err());
     }
 
     #[test]

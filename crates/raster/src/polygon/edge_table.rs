@@ -273,7 +273,7 @@ mod tests {
     fn integer_rounding_equals_f64_round() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_pcg::Pcg64::seed_from_u64(17);
-        let mut check = |t: f64| {
+        let check = |t: f64| {
             if t.abs() < (1u64 << 60) as f64 {
                 assert_eq!(round_half_away(t), t.round() as i64, "{t:e}");
             }

@@ -111,7 +111,7 @@ fn flat_contours_do_not_widen_the_sweep() {
     let clip = Rect::new(i32::MIN, i32::MIN, i32::MAX, i32::MAX);
     for rule in [FillRule::EvenOdd, FillRule::NonZero] {
         let got = polygon_spans(&contours, rule, clip).unwrap();
-        let want = polygon_spans(&[tri.clone()], rule, clip).unwrap();
+        let want = polygon_spans(std::slice::from_ref(&tri), rule, clip).unwrap();
         assert_eq!(got, want);
         assert_eq!(got.len(), 6);
     }

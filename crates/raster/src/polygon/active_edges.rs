@@ -38,9 +38,7 @@
 //! covering edges with `q <= x`, i.e. `x_e <= 256·x`; spans are maximal, sorted by x,
 //! clipped to the clip rect; no state exceeds `i64`.
 
-use super::edge_table::{
-    div_ceil, div_ceil_i128, for_each_edge, EdgeTable, SnappedPoint, SUBPIXEL,
-};
+use super::edge_table::{div_ceil, div_ceil_i128, Edge, EdgeTable, SnappedPoint, NIL, SUBPIXEL};
 use super::FillRule;
 use crate::{RasterError, Rect, Span};
 
@@ -61,6 +59,10 @@ pub struct ActiveEdge {
     pub last: i64,
     /// +1 or −1.
     pub winding: i32,
+    /// The edge-table index of the edge that continues this one from the row after its
+    /// last (the next edge of the contour through a vertex that is not a local extremum in
+    /// y), or [`NIL`] when none does.
+    pub succ: u32,
 }
 
 impl ActiveEdge {
@@ -95,6 +97,8 @@ pub struct EdgeSlope {
     pub last: i32,
     /// +1 or −1.
     pub winding: i32,
+    /// As [`ActiveEdge::succ`].
+    pub succ: u32,
 }
 
 /// The active edge list: the edges covering the current scanline, sorted by `q`, as a
@@ -176,6 +180,7 @@ impl ActiveEdgeList {
                 rs: s.rs,
                 last: s.last as i64,
                 winding: s.winding,
+                succ: s.succ,
             })
     }
 
@@ -223,6 +228,7 @@ impl ActiveEdgeList {
             rs: 0,
             last: 0,
             winding: 0,
+            succ: NIL,
         };
         self.q.resize(n + k, 0);
         self.r.resize(n + k, 0);
@@ -251,6 +257,7 @@ impl ActiveEdgeList {
                 rs: e.rs,
                 last: e.last as i32,
                 winding: e.winding,
+                succ: e.succ,
             };
             self.next_retire = self.next_retire.min(e.last);
         }
@@ -327,6 +334,66 @@ impl ActiveEdgeList {
         }
     }
 
+    /// Moves the list from row `y` to row `y + 1`: steps every edge that covers `y + 1`;
+    /// an edge whose last row is `y` is replaced, in its slot, by its successor
+    /// ([`ActiveEdge::succ`], from `table`, which starts at `y + 1`), marked in `placed` so
+    /// that its bucket does not merge it again, or dropped when it has none. Then restores
+    /// the order by `q` if anything moved out of it. At a vertex that is not a local
+    /// extremum this costs nothing beyond the step: no compaction, no merge.
+    #[inline]
+    pub fn advance(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
+        if y < self.next_retire {
+            self.step();
+        } else {
+            self.advance_retiring(y, table, placed);
+        }
+    }
+
+    #[inline(never)]
+    fn advance_retiring(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
+        let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
+        let mut k = 0;
+        let mut next = i64::MAX;
+        let mut prev = i64::MIN;
+        let mut disorder = false;
+        for i in 0..q.len() {
+            let s = slope[i];
+            let (nq, nr, ns) = if s.last as i64 > y {
+                let (nq, nr) = dda_step(q[i], r[i], s.d, s.qs, s.rs);
+                (nq, nr, s)
+            } else if s.succ != NIL {
+                let e = table[s.succ as usize];
+                debug_assert!(!placed[s.succ as usize]);
+                placed[s.succ as usize] = true;
+                let ns = EdgeSlope {
+                    d: e.d,
+                    qs: e.qs,
+                    rs: e.rs,
+                    last: e.last as i32,
+                    winding: e.winding,
+                    succ: e.succ,
+                };
+                (e.q, e.r, ns)
+            } else {
+                continue;
+            };
+            q[k] = nq;
+            r[k] = nr;
+            slope[k] = ns;
+            next = next.min(ns.last as i64);
+            disorder |= nq < prev;
+            prev = nq;
+            k += 1;
+        }
+        q.truncate(k);
+        r.truncate(k);
+        slope.truncate(k);
+        self.next_retire = next;
+        if disorder {
+            self.sort();
+        }
+    }
+
     /// Emits the maximal inside runs of the current (sorted) list on row `y`, clipped to
     /// `[cx0, cx1)`. `EVEN_ODD` selects the fill rule at compile time.
     #[inline]
@@ -396,6 +463,10 @@ pub struct ScanlineFiller {
     snapped: Vec<Vec<SnappedPoint>>,
     table: EdgeTable<ActiveEdge>,
     ael: ActiveEdgeList,
+    /// Per table edge: already put in the list as a successor (its bucket skips it).
+    placed: Vec<bool>,
+    /// The spans of the current row.
+    row: Vec<Span>,
 }
 
 impl ScanlineFiller {
@@ -412,6 +483,24 @@ impl ScanlineFiller {
         rule: FillRule,
         clip: Rect,
         mut emit: impl FnMut(Span),
+    ) -> Result<(), RasterError> {
+        self.for_each_row(contours, rule, clip, |_, spans| {
+            for s in spans {
+                emit(*s);
+            }
+        })
+    }
+
+    /// Calls `emit(y, spans)` once for every row of the clip that has spans, top to
+    /// bottom, with that row's spans sorted by x: the same spans as
+    /// [`ScanlineFiller::for_each_span`], a row at a time, so that a caller storing pixels
+    /// runs its own loop over a row instead of being called from inside the edge walk.
+    pub fn for_each_row(
+        &mut self,
+        contours: &[Vec<[f64; 2]>],
+        rule: FillRule,
+        clip: Rect,
+        mut emit: impl FnMut(i32, &[Span]),
     ) -> Result<(), RasterError> {
         super::edge_table::snap_contours(contours, &mut self.snapped)?;
         if clip.is_empty() {
@@ -449,17 +538,19 @@ impl ScanlineFiller {
         let right_limit = (cx1 - 1) * SUBPIXEL;
         let left_limit = cx0 * SUBPIXEL;
         let table = &mut self.table;
-        for_each_edge(&self.snapped, |e| {
+        // The DDA state of an edge at its first row inside the clip, or None when it
+        // affects no pixel of the clip.
+        let build = |e: &Edge| -> Option<(i64, ActiveEdge)> {
             let first = e.first_row().max(cy0);
             let last = e.last_row().min(cy1 - 1);
             if first > last {
-                return;
+                return None;
             }
             let (minx, maxx) = (e.top.x.min(e.bot.x), e.top.x.max(e.bot.x));
             if minx > right_limit {
                 // Every crossing lies right of the last pixel centre of the clip: the edge
                 // affects no pixel in the clip.
-                return;
+                return None;
             }
             let act = if maxx <= left_limit {
                 // Every crossing is at or left of the first pixel centre: for the clip the
@@ -472,6 +563,7 @@ impl ScanlineFiller {
                     rs: 0,
                     last,
                     winding: e.winding,
+                    succ: NIL,
                 }
             } else {
                 let dy = e.bot.y - e.top.y;
@@ -500,26 +592,87 @@ impl ScanlineFiller {
                     rs: inc.rem_euclid(d),
                     last,
                     winding: e.winding,
+                    succ: NIL,
                 }
             };
-            table.insert(first, act);
-        });
+            Some((first, act))
+        };
+        // Links each edge to its successor: of two consecutive non-horizontal edges of a
+        // contour (horizontal ones between them cover no row), when both go down the second
+        // continues the first, when both go up the first continues the second; either way
+        // the continuing edge starts on the row after the other's last (checked).
+        let link = |table: &mut EdgeTable<ActiveEdge>, a: (Edge, u32), b: (Edge, u32)| {
+            let ((ea, ia), (eb, ib)) = (a, b);
+            if ia == NIL || ib == NIL || ea.winding != eb.winding {
+                return;
+            }
+            let (from, to, to_first) = if ea.winding > 0 {
+                (ia, ib, eb.first_row())
+            } else {
+                (ib, ia, ea.first_row())
+            };
+            if table.edges[from as usize].last + 1 == to_first.max(cy0) {
+                table.edges[from as usize].succ = to;
+            }
+        };
+        for c in self.snapped.iter().filter(|c| c.len() >= 3) {
+            let mut first: Option<(Edge, u32)> = None;
+            let mut prev: Option<(Edge, u32)> = None;
+            let mut a = c[c.len() - 1];
+            for &b in c {
+                let Some(e) = Edge::new(a, b) else {
+                    a = b;
+                    continue;
+                };
+                a = b;
+                let id = match build(&e) {
+                    Some((row, act)) => {
+                        table.insert(row, act);
+                        (table.edges.len() - 1) as u32
+                    }
+                    None => NIL,
+                };
+                if let Some(p) = prev {
+                    link(table, p, (e, id));
+                } else {
+                    first = Some((e, id));
+                }
+                prev = Some((e, id));
+            }
+            if let (Some(p), Some(f)) = (prev, first) {
+                if p.1 != f.1 {
+                    link(table, p, f);
+                }
+            }
+        }
+        self.placed.clear();
+        self.placed.resize(table.edges.len(), false);
+        let placed = &mut self.placed;
+        let row = &mut self.row;
 
         let ael = &mut self.ael;
         ael.clear();
         for y in ry0..ry1 {
             let rel = (y - ry0) as usize;
-            for e in table.bucket(rel) {
-                ael.queue(*e);
+            let mut it = table.head[rel];
+            while it != NIL {
+                if !placed[it as usize] {
+                    ael.queue(table.edges[it as usize]);
+                }
+                it = table.next[it as usize];
             }
             ael.merge_incoming();
+            row.clear();
+            let mut push = |s: Span| row.push(s);
             match rule {
-                FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut emit),
-                FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut emit),
+                FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut push),
+                FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut push),
             }
-            ael.retire(y);
+            if !row.is_empty() {
+                emit(y as i32, row);
+            }
             if y + 1 < ry1 {
-                ael.step();
+                ael.advance(y, &table.edges, placed);
             }
         }
         Ok(())
@@ -553,6 +706,7 @@ mod tests {
             rs: rng.gen_range(0..d),
             last: rng.gen_range(y..y + 3),
             winding: if rng.gen() { 1 } else { -1 },
+            succ: NIL,
         }
     }
 

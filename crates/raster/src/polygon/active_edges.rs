@@ -118,6 +118,11 @@ pub struct ActiveEdgeList {
     incoming: Vec<ActiveEdge>,
     /// Scratch: the NonZero boundaries of the current row.
     bounds: Vec<i64>,
+    /// Indices of the NonZero boundary edges in the current order, valid while
+    /// `bidx_valid`; `all_bounds` when every edge is one.
+    bidx: Vec<u32>,
+    bidx_valid: bool,
+    all_bounds: bool,
 }
 
 impl Default for ActiveEdgeList {
@@ -129,6 +134,9 @@ impl Default for ActiveEdgeList {
             next_retire: i64::MAX,
             incoming: Vec::new(),
             bounds: Vec::new(),
+            bidx: Vec::new(),
+            bidx_valid: false,
+            all_bounds: false,
         }
     }
 }
@@ -146,6 +154,7 @@ impl ActiveEdgeList {
         self.slope.clear();
         self.incoming.clear();
         self.next_retire = i64::MAX;
+        self.bidx_valid = false;
     }
 
     /// Number of active edges.
@@ -204,6 +213,7 @@ impl ActiveEdgeList {
 
     #[inline(never)]
     fn merge_queue(&mut self) {
+        self.bidx_valid = false;
         // Buckets hold one or two edges at most vertices: an insertion sort skips the
         // general sort's set-up; big buckets take the O(k log k) sort.
         if self.incoming.len() <= 8 {
@@ -267,6 +277,7 @@ impl ActiveEdgeList {
     /// between neighbouring scanlines, where each swap is one crossing of two edges.
     #[inline(never)]
     pub fn sort(&mut self) {
+        self.bidx_valid = false;
         let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
         for i in 1..q.len() {
             if q[i - 1] <= q[i] {
@@ -297,6 +308,7 @@ impl ActiveEdgeList {
 
     #[inline(never)]
     fn compact(&mut self, y: i64) {
+        self.bidx_valid = false;
         let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
         let mut k = 0;
         let mut next = i64::MAX;
@@ -351,6 +363,7 @@ impl ActiveEdgeList {
 
     #[inline(never)]
     fn advance_retiring(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
+        self.bidx_valid = false;
         let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
         let mut k = 0;
         let mut next = i64::MAX;
@@ -407,21 +420,40 @@ impl ActiveEdgeList {
         if EVEN_ODD {
             emit_pairs(&self.q, y as i32, cx0, cx1, emit);
         } else {
-            // The boundaries are the edges where the winding turns zero or non-zero; each
-            // crossing is written and the write position advances only at a boundary.
-            let n = self.q.len();
-            let b = &mut self.bounds[..n];
-            let mut wind: i64 = 0;
-            let mut m = 0usize;
-            for (&x, s) in self.q.iter().zip(&self.slope) {
-                let w0 = wind;
-                wind += s.winding as i64;
-                b[m] = x;
-                // m never exceeds the number of edges read so far: the writes stay in b.
-                m += ((w0 == 0) != (wind == 0)) as usize;
+            // Which edges are boundaries depends only on the order of the windings, so it
+            // is found again only after the list changed (a merge, retirement or re-sort);
+            // when every edge is one (a simple polygon's rows), the crossings are the pairs.
+            if !self.bidx_valid {
+                self.find_boundaries();
             }
-            emit_pairs(&self.bounds[..m], y as i32, cx0, cx1, emit);
+            if self.all_bounds {
+                emit_pairs(&self.q, y as i32, cx0, cx1, emit);
+            } else {
+                let m = self.bidx.len();
+                let b = &mut self.bounds[..m];
+                for (b, &i) in b.iter_mut().zip(&self.bidx) {
+                    *b = self.q[i as usize];
+                }
+                emit_pairs(&self.bounds[..m], y as i32, cx0, cx1, emit);
+            }
         }
+    }
+
+    /// The NonZero boundaries of the current order: the edges where the running winding
+    /// turns zero or non-zero.
+    #[inline(never)]
+    fn find_boundaries(&mut self) {
+        self.bidx.clear();
+        let mut wind: i64 = 0;
+        for (i, s) in self.slope.iter().enumerate() {
+            let w0 = wind;
+            wind += s.winding as i64;
+            if (w0 == 0) != (wind == 0) {
+                self.bidx.push(i as u32);
+            }
+        }
+        self.all_bounds = self.bidx.len() == self.slope.len();
+        self.bidx_valid = true;
     }
 }
 
@@ -810,6 +842,19 @@ mod tests {
                 "step, case {case}"
             );
             assert!(ael.crossings().windows(2).all(|w| w[0] <= w[1]));
+            // The row after: the NonZero boundaries cached for the first row are reused
+            // when the step kept the order and found again when it did not.
+            for even_odd in [false, true] {
+                let mut got = Vec::new();
+                let mut push = |s: Span| got.push(s);
+                if even_odd {
+                    ael.emit_row::<true>(y + 1, cx0, cx1, &mut push);
+                } else {
+                    ael.emit_row::<false>(y + 1, cx0, cx1, &mut push);
+                }
+                let def = runs_by_definition(&stepped, even_odd, y as i32 + 1, cx0, cx1);
+                assert_eq!(got, def, "next row, case {case}, even_odd {even_odd}");
+            }
         }
     }
 

@@ -1,7 +1,7 @@
 //! Profiling harness (not a benchmark of record): `raybench MESH RAYS.npy [reps] [occ]`
 //! loads a mesh and an N×6 f32 .npy of rays, builds, and runs the serial batch query
 //! `reps` times, printing each time.
-use scanray_trace::accel::{Accel, Ray32};
+use scanray_trace::accel::{Accel, BuildOptions, Ray32};
 use std::time::Instant;
 
 fn main() {
@@ -20,10 +20,32 @@ fn main() {
     let reps: usize = a.get(3).map_or(10, |s| s.parse().unwrap());
     let occ = a.get(4).is_some_and(|s| s == "occ");
     let t = Instant::now();
-    let accel = Accel::build(&mesh.positions, &mesh.indices).unwrap();
+    // Build-parameter overrides for experiments: RB_TC (traversal cost), RB_ML (max leaf).
+    let mut opts = BuildOptions {
+        stats: true,
+        ..Default::default()
+    };
+    if let Some(v) = std::env::var("RB_TC").ok().and_then(|v| v.parse().ok()) {
+        opts.params.traversal_cost = v;
+    }
+    if let Some(v) = std::env::var("RB_ML").ok().and_then(|v| v.parse().ok()) {
+        opts.params.max_leaf = v;
+    }
+    let accel = Accel::build_with(&mesh.positions, &mesh.indices, opts).unwrap();
     eprintln!("build {:.2} ms", t.elapsed().as_secs_f64() * 1e3);
+    eprintln!("{}", accel.stats().unwrap());
+    // On-CPU time of this thread (ns, from /proc/self/schedstat): insensitive to the time
+    // other processes take the CPU from us, unlike the wall clock.
+    let cpu = || -> f64 {
+        std::fs::read_to_string("/proc/self/schedstat")
+            .ok()
+            .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+            .unwrap_or(0.0)
+            * 1e-9
+    };
     let mut best = f64::MAX;
     let mut sum = 0u64;
+    let c0 = cpu();
     for _ in 0..reps {
         let t = Instant::now();
         if occ {
@@ -35,11 +57,14 @@ fn main() {
         }
         best = best.min(t.elapsed().as_secs_f64());
     }
+    // (schedstat advances at scheduler ticks: use the mean over all repetitions.)
+    let mean_cpu = (cpu() - c0) / reps as f64;
     println!(
-        "{} rays, best {:.2} ms, {:.2} Mrays/s (hits {})",
+        "{} rays, best {:.2} ms, {:.2} Mrays/s (hits {}), mean on-CPU {:.2} Mrays/s",
         rays.len(),
         best * 1e3,
         rays.len() as f64 / best / 1e6,
-        sum / reps as u64
+        sum / reps as u64,
+        rays.len() as f64 / mean_cpu / 1e6
     );
 }

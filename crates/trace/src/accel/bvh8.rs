@@ -87,19 +87,24 @@ impl Node8 {
     }
 }
 
-/// The children of `mask` sorted by entry distance `tn`, ties in lane order, into
-/// `c[..k]` (`k` = the number of children): exactly the order of a stable insertion sort,
+/// Places the children of `mask` on a traversal stack, sorted by entry distance `tn`,
+/// ties in lane order: the child of rank `r` (the `r`-th nearest) goes to
+/// `st[top + k − 1 − r]` (`k` = the number of children), so the nearest is on top, to be
+/// taken at once, and the farthest lowest. That is exactly a stable insertion sort's order,
 /// computed without data-dependent branches (each child's rank is the number of children
 /// before it, from two 8-lane compares), which costs less than an insertion sort's
-/// mispredicted branches on incoherent rays. Returns `k`.
+/// mispredicted branches on incoherent rays, and written straight into the stack. Returns
+/// `k`.
 #[inline(always)]
-fn sort_children<N: Lanes8>(
+fn place_children<N: Lanes8>(
     mask: u32,
     tn: N,
     child: &[u32; WIDTH],
-    c: &mut [(u32, f32); WIDTH],
+    st: &mut [(u32, f32)],
+    top: usize,
 ) -> usize {
     let d = tn.store();
+    let k = mask.count_ones() as usize;
     let mut m = mask;
     while m != 0 {
         let i = m.trailing_zeros();
@@ -108,9 +113,19 @@ fn sort_children<N: Lanes8>(
         let below = (1u32 << i) - 1;
         // Children before i: strictly nearer, or as near and in an earlier lane.
         let before = (tn.lt(di) | (tn.le(di) & below)) & mask;
-        c[before.count_ones() as usize] = (child[i as usize], d[i as usize]);
+        st[top + k - 1 - before.count_ones() as usize] = (child[i as usize], d[i as usize]);
     }
-    mask.count_ones() as usize
+    k
+}
+
+/// `stack` as a fixed array of [`STACK8`] entries (grown once, then reused), so that
+/// traversals keep their stack depth in a register instead of a `Vec`'s length in memory.
+#[inline(always)]
+fn fixed<T: Copy + Default>(stack: &mut Vec<T>) -> &mut [T] {
+    if stack.len() < STACK8 {
+        stack.resize(STACK8, T::default());
+    }
+    &mut stack[..]
 }
 
 /// The eight-wide BVH over triangle packets.
@@ -272,10 +287,11 @@ impl Bvh8 {
     /// Any hit in `(t_min, t_max)` with backends `N`, `L`, reusing `stack`.
     #[inline(always)]
     pub fn occluded_with<N: Lanes8, L: Lanes>(&self, ray: &Ray32, stack: &mut Vec<u32>) -> bool {
-        stack.clear();
         let (Some(root), Some(tr)) = (self.root, TravRay::new(ray)) else {
             return false;
         };
+        let st = fixed(stack);
+        let mut sp = 0;
         let mut pre: Option<RayPre> = None;
         let mut cur = root;
         loop {
@@ -286,7 +302,8 @@ impl Bvh8 {
                 while m != 0 {
                     let i = m.trailing_zeros() as usize;
                     m &= m - 1;
-                    stack.push(n.child[i]);
+                    st[sp] = n.child[i];
+                    sp += 1;
                 }
             } else {
                 let pre = pre.get_or_insert_with(|| RayPre::new(ray.origin, ray.dir));
@@ -296,15 +313,17 @@ impl Bvh8 {
                     }
                 }
             }
-            match stack.pop() {
-                Some(c) => cur = c,
-                None => return false,
+            if sp == 0 {
+                return false;
             }
+            sp -= 1;
+            cur = st[sp];
         }
     }
 }
 
-/// Stack capacity for the traversals (grows if ever needed).
+/// Traversal stack entries: a node adds at most [`WIDTH`] entries and the build bounds
+/// the depth by 40 + 27 levels (see [`super::build`]), so 8 · 67 = 536 always suffice.
 pub const STACK8: usize = STACK * 2;
 
 /// Rays in flight in the interleaved batch traversals (12 measured 2-10% faster than 8 on
@@ -325,7 +344,9 @@ struct Flight {
     cur: u32,
     /// Index of the ray in the batch.
     ray: usize,
+    /// The traversal stack ([`STACK8`] entries) and its depth.
     stack: Vec<(u32, f32)>,
+    sp: usize,
 }
 
 impl Bvh8 {
@@ -358,12 +379,10 @@ impl Bvh8 {
                     self.prefetch_ref(f.cur);
                     return true;
                 }
-                let mut c = [(0u32, 0f32); WIDTH];
-                let k = sort_children(mask, tn, &n.child, &mut c);
-                for &e in c[1..k].iter().rev() {
-                    f.stack.push(e);
-                }
-                f.cur = c[0].0;
+                // The nearest child lands on top of the stack and is taken at once.
+                let k = place_children(mask, tn, &n.child, &mut f.stack, f.sp);
+                f.sp += k - 1;
+                f.cur = f.stack[f.sp].0;
                 self.prefetch_ref(f.cur);
                 return true;
             }
@@ -387,13 +406,19 @@ impl Bvh8 {
                 }
             }
         }
-        while let Some((c, t)) = f.stack.pop() {
-            if t <= f.t_max * SLAB_SCALE {
+        let limit = f.t_max * SLAB_SCALE;
+        let mut sp = f.sp;
+        while sp > 0 {
+            sp -= 1;
+            let (c, t) = f.stack[sp];
+            if t <= limit {
+                f.sp = sp;
                 f.cur = c;
                 self.prefetch_ref(c);
                 return true;
             }
         }
+        f.sp = 0;
         false
     }
 
@@ -417,7 +442,7 @@ impl Bvh8 {
                 f.best = Hit32::MISS;
                 f.cur = root;
                 f.ray = i;
-                f.stack.clear();
+                f.sp = 0;
                 return true;
             }
             out[i] = Hit32::MISS;
@@ -469,11 +494,14 @@ impl Bvh8 {
             let n = &self.nodes[cur as usize];
             let (mask, _) = n.test::<N>(&f.tr, f.t_min, f.t_max);
             let mut m = mask;
+            let mut sp = f.sp;
             while m != 0 {
                 let i = m.trailing_zeros() as usize;
                 m &= m - 1;
-                f.stack.push((n.child[i], 0.0));
+                f.stack[sp] = (n.child[i], 0.0);
+                sp += 1;
             }
+            f.sp = sp;
         } else {
             f.ensure_pre();
             for p in &self.tris[leaf_range(cur)] {
@@ -482,14 +510,14 @@ impl Bvh8 {
                 }
             }
         }
-        match f.stack.pop() {
-            Some((c, _)) => {
-                f.cur = c;
-                self.prefetch_ref(c);
-                None
-            }
-            None => Some(false),
+        if f.sp == 0 {
+            return Some(false);
         }
+        f.sp -= 1;
+        let c = f.stack[f.sp].0;
+        f.cur = c;
+        self.prefetch_ref(c);
+        None
     }
 
     /// Occlusion of a batch into `out`, [`IN_FLIGHT`] rays interleaved (see
@@ -516,7 +544,7 @@ impl Bvh8 {
                     f.t_max = ray.t_max;
                     f.cur = root;
                     f.ray = i;
-                    f.stack.clear();
+                    f.sp = 0;
                     return true;
                 }
                 out[i] = false;
@@ -569,7 +597,8 @@ impl Flight {
             best: Hit32::MISS,
             cur: 0,
             ray: 0,
-            stack: Vec::with_capacity(STACK8),
+            stack: vec![(0, 0.0); STACK8],
+            sp: 0,
         }
     }
 }
@@ -631,9 +660,11 @@ mod tests {
                     .map(|i| (child[i], d[i]))
                     .collect();
                 want.sort_by(|a, b| a.1.total_cmp(&b.1)); // stable: ties keep lane order
-                let mut c = [(0u32, 0f32); WIDTH];
-                let k = sort_children(mask, Scalar8(d), &child, &mut c);
-                assert_eq!(&c[..k], &want[..], "mask {mask:08b}, d {d:?}");
+                let mut st = [(0u32, 0f32); WIDTH + 3];
+                let k = place_children(mask, Scalar8(d), &child, &mut st, 3);
+                let mut got = st[3..3 + k].to_vec();
+                got.reverse(); // nearest on top
+                assert_eq!(got, want, "mask {mask:08b}, d {d:?}");
             }
         }
     }

@@ -404,11 +404,14 @@ mod avx {
         };
     }
 
-    entry_points!(avx2, "avx2");
+    entry_points!(avx2, "avx2,bmi1,bmi2,lzcnt,popcnt");
     // The same kernels with AVX-512 (VL) enabled: the same 256-bit IEEE operations, but 32
     // vector registers and mask compares, so the node test's per-ray constants stay in
     // registers.
-    entry_points!(avx512, "avx2,avx512f,avx512vl,avx512bw,avx512dq");
+    entry_points!(
+        avx512,
+        "avx2,bmi1,bmi2,lzcnt,popcnt,avx512f,avx512vl,avx512bw,avx512dq"
+    );
 }
 
 /// The instruction set of the fast lane backends.
@@ -416,9 +419,10 @@ mod avx {
 pub enum Isa {
     /// The portable fallback ([`Scalar8`] node tests).
     Scalar,
-    /// AVX2 node tests.
+    /// AVX2 node tests (with BMI1, BMI2, LZCNT and POPCNT, which every AVX2 CPU has, for
+    /// the bit scans and the popcounts of the child ordering).
     Avx2,
-    /// The AVX2 kernels compiled with AVX-512 (F, VL, BW, DQ) enabled.
+    /// The AVX2 kernels compiled with AVX-512 (F, VL, BW, DQ) enabled too.
     Avx512,
 }
 
@@ -431,10 +435,16 @@ impl Isa {
         match self {
             Isa::Scalar => true,
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            Isa::Avx2 => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("bmi1")
+                    && std::arch::is_x86_feature_detected!("bmi2")
+                    && std::arch::is_x86_feature_detected!("lzcnt")
+                    && std::arch::is_x86_feature_detected!("popcnt")
+            }
             #[cfg(target_arch = "x86_64")]
             Isa::Avx512 => {
-                std::arch::is_x86_feature_detected!("avx2")
+                Isa::Avx2.available()
                     && std::arch::is_x86_feature_detected!("avx512f")
                     && std::arch::is_x86_feature_detected!("avx512vl")
                     && std::arch::is_x86_feature_detected!("avx512bw")

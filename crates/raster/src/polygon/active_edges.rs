@@ -371,14 +371,19 @@ impl ActiveEdgeList {
         let mut disorder = false;
         for i in 0..q.len() {
             let s = slope[i];
-            let (nq, nr, ns) = if s.last as i64 > y {
+            let (nq, nr, last) = if s.last as i64 > y {
                 let (nq, nr) = dda_step(q[i], r[i], s.d, s.qs, s.rs);
-                (nq, nr, s)
+                // Until the first dropped edge, a kept edge stays in its slot and only its
+                // moving state is written.
+                if k != i {
+                    slope[k] = s;
+                }
+                (nq, nr, s.last)
             } else if s.succ != NIL {
                 let e = table[s.succ as usize];
                 debug_assert!(!placed[s.succ as usize]);
                 placed[s.succ as usize] = true;
-                let ns = EdgeSlope {
+                slope[k] = EdgeSlope {
                     d: e.d,
                     qs: e.qs,
                     rs: e.rs,
@@ -386,14 +391,13 @@ impl ActiveEdgeList {
                     winding: e.winding,
                     succ: e.succ,
                 };
-                (e.q, e.r, ns)
+                (e.q, e.r, e.last as i32)
             } else {
                 continue;
             };
             q[k] = nq;
             r[k] = nr;
-            slope[k] = ns;
-            next = next.min(ns.last as i64);
+            next = next.min(last as i64);
             disorder |= nq < prev;
             prev = nq;
             k += 1;

@@ -24,13 +24,22 @@
 //! for NonZero, the windings); the DDA step is one branch-free pass over the arrays that also
 //! notes whether any two edges changed order; the list is re-sorted (insertion sort, linear
 //! for the few swaps that crossings cause) only then or when a bucket was merged in, and
-//! compacted only on the rows where some edge retires (the list tracks the next such row).
+//! rewritten only on the rows where some edge retires (the list tracks the next such row).
+//!
+//! Successors. At a vertex that is not a local extremum in y, one edge of the contour ends
+//! on row R−1 and the next one starts on row R (R = ⌈y/256⌉, horizontal edges between them
+//! cover nothing). The edge table links the first to the second ([`ActiveEdge::succ`]), and
+//! when the first retires its slot in the list is taken by the second (already at its first
+//! row, next to where the first was): no compaction, no bucket merge, and at most a short
+//! re-sort. Buckets then only bring in the edges that start at local minima.
 //!
 //! Spans from the sorted list, exactly. With the crossings sorted, `q_0 <= q_1 <= …`, the
 //! number of edges with `q <= x` is k exactly on `[q_{k−1}, q_k)`. So under EvenOdd the
 //! inside pixels are the union of the pairs `[q_{2j}, q_{2j+1})`; under NonZero they are the
 //! pairs of consecutive *boundaries*, the edges where the running winding turns zero or
-//! non-zero (gathered without branches). Empty pairs are skipped and pairs that touch are
+//! non-zero. Which edges are boundaries depends only on the order of the list, so their
+//! indices are kept until the list changes (on a simple polygon's rows every edge is one and
+//! the crossings are used directly). Empty pairs are skipped and pairs that touch are
 //! merged, so the emitted runs are maximal. An odd count (edges right of the clip were
 //! dropped) closes the last run at the clip's right side.
 //!

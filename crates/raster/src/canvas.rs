@@ -318,8 +318,29 @@ impl Canvas {
         let row = y as usize * self.width as usize * 4;
         let px = &mut self.data[row + a as usize * 4..row + b as usize * 4];
         let cov = &cov[(a - x0 as i64) as usize..(b - x0 as i64) as usize];
-        for (d, &c) in px.chunks_exact_mut(4).zip(cov) {
-            blend_cov(d, color, src, c, space);
+        match space {
+            BlendSpace::Srgb => {
+                // `blend_cov` with the space decided once: coverage 0 (or NaN, or one that
+                // quantizes to 0) leaves the pixel, full coverage of an opaque colour
+                // stores it; the same bytes as `blend_cov`.
+                let opaque = src[3] == 255;
+                for (d, &c) in px.chunks_exact_mut(4).zip(cov) {
+                    if c.is_nan() || c <= 0.0 {
+                        continue;
+                    }
+                    let c8 = (c.min(1.0) * 255.0 + 0.5) as u8;
+                    if c8 == 255 && opaque {
+                        d.copy_from_slice(&src);
+                    } else if c8 > 0 {
+                        blend_px(d, src, c8);
+                    }
+                }
+            }
+            BlendSpace::Linear => {
+                for (d, &c) in px.chunks_exact_mut(4).zip(cov) {
+                    blend_cov(d, color, src, c, space);
+                }
+            }
         }
     }
 

@@ -12,18 +12,29 @@
 //! That is exact only where the winding number inside a pixel takes the values 0 and one
 //! other value ±1: a pixel where windings 1 and 2 meet (overlapping contours) or where a
 //! self-intersection passes gets the wrong area. We are exact in every case by applying the
-//! fill rule *before* accumulating, per horizontal band:
+//! fill rule *before* accumulating, per horizontal band of one sweep over the whole polygon:
 //!
-//! 1. The pixel row `[y−½, y+½]` is cut into bands at every vertex y inside it and at every
-//!    y where two edges cross inside it (found from order inversions between the band's top
-//!    and bottom, as in the Bentley–Ottmann sweep). Inside a band every edge spans the band
-//!    and no two edges cross, so the edges have one left-to-right order and the winding
-//!    number between two neighbours is constant.
-//! 2. Walking the band's edges left to right with the winding sum, only the edges where the
-//!    fill rule's inside/outside flips are *boundaries*; they are accumulated with weight
-//!    +1 (entering) or −1 (leaving). Edges between windings 1 and 2, say, are skipped.
-//! 3. The accumulated row therefore sums, per pixel, the exact area of a union of disjoint
+//! 1. The plane is cut into bands at every edge's top and bottom y (the sweep's events: the
+//!    next one is the lower of the next edge's top and the active edges' lowest bottom),
+//!    and each band again at every y where two edges cross inside it (found from order
+//!    inversions between the band's top and bottom, as in the Bentley–Ottmann sweep).
+//!    Inside a piece every active edge spans it and no two cross, so the edges have one
+//!    left-to-right order and the winding number between two neighbours is constant.
+//! 2. Walking a piece's edges left to right with the winding sum, only the edges where the
+//!    fill rule's inside/outside flips are *boundaries*; they get weight +1 (entering) or
+//!    −1 (leaving), the others 0. Edges between windings 1 and 2, say, are skipped.
+//! 3. Each edge keeps one pending segment (from where its weight last changed, or from the
+//!    last pixel-row boundary) and accumulates it into the row's cells when its weight
+//!    changes, when it ends, and at every row boundary, after which the finished row is
+//!    handed out. The area right of a segment is additive over its pieces, so this sums the
+//!    same trapezoids as accumulating piece by piece, with fewer and longer segments.
+//! 4. The accumulated row therefore sums, per pixel, the exact area of a union of disjoint
 //!    trapezoids, which is the exact inside area whatever the rule and the overlaps.
+//!
+//! The work is one sort of the edges by top y, and per event a near-linear re-sort of the
+//! active list; a row with no event in it costs one segment per boundary edge, whatever the
+//! number of edges that start or end in other rows. An edge that starts where another one
+//! ends (a vertex the contour passes through) takes the retiring edge's slot.
 //!
 //! Horizontal clipping splits boundary segments at the clip's left and right sides and
 //! clamps the outer parts onto them, which preserves the area to the right of the segment
@@ -38,25 +49,32 @@
 //! along it, because the shared edge is accumulated with opposite weights from the same
 //! snapped endpoints.
 
-use super::edge_table::{for_each_edge, snap_contours, EdgeTable, SnappedPoint, SUBPIXEL};
+use super::edge_table::{snap, MAX_SNAPPED, SUBPIXEL};
 use super::FillRule;
 use crate::{canvas::MAX_PIXELS, RasterError, Rect};
 
-/// An edge in clip-local pixel-edge coordinates: the clip's top-left pixel square is
-/// `[0,1]²`. `y0 < y1`.
+/// An edge in clip-local pixel-edge coordinates (the clip's top-left pixel square is
+/// `[0,1]²`, `y0 < y1`) with its sweep state: its x at the current band's top and bottom,
+/// and its pending piece, the part from `py` (where x is `px`) down to the sweep line not
+/// yet accumulated, with boundary weight `pw` (+1, −1, or 0: nothing pending).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct FloatEdge {
+struct FloatEdge {
     x0: f64,
     y0: f64,
     x1: f64,
     y1: f64,
     /// `(x1 − x0) / (y1 − y0)`, formed once per edge.
     dxdy: f64,
+    xa: f64,
+    xb: f64,
+    py: f64,
+    px: f64,
     winding: i32,
-    last_row: i64,
+    pw: i32,
 }
 
 impl FloatEdge {
+    /// x at `y` (clamped to the edge's ends; exact at them).
     #[inline]
     fn x_at(&self, y: f64) -> f64 {
         if y <= self.y0 {
@@ -67,14 +85,17 @@ impl FloatEdge {
             self.x0 + (y - self.y0) * self.dxdy
         }
     }
-}
 
-/// An edge restricted to one band: x at the band's top and bottom.
-#[derive(Debug, Clone, Copy)]
-struct BandEdge {
-    xa: f64,
-    xb: f64,
-    winding: i32,
+    /// Accumulates the pending piece down to `y` (in the current row) and restarts it there.
+    #[inline(always)]
+    fn flush(&mut self, y: f64, cells: &mut RowAcc, wf: f64) {
+        if self.pw != 0 {
+            let x = self.x_at(y);
+            cells.add_clipped(self.px, self.py, x, y, self.pw as f64, wf);
+            self.py = y;
+            self.px = x;
+        }
+    }
 }
 
 /// One piece of a coverage row, as streamed by [`CoverageRasterizer::for_each_run`].
@@ -132,16 +153,15 @@ fn to_cov(sum: f64) -> f32 {
     }
 }
 
-/// A reusable exact-area rasterizer: holds the edge table, active list, band scratch and
+/// A reusable exact-area rasterizer: holds the edges, the active list, the crossing scratch and
 /// the accumulation row, so that repeated calls allocate nothing once warm.
 #[derive(Debug, Default, Clone)]
 pub struct CoverageRasterizer {
-    snapped: Vec<Vec<SnappedPoint>>,
-    table: EdgeTable<FloatEdge>,
+    /// Every edge that can bound area inside the clip.
+    edges: Vec<FloatEdge>,
+    /// Indices into `edges` by increasing top y.
+    by_top: Vec<u32>,
     active: Vec<FloatEdge>,
-    ys: Vec<f64>,
-    band: Vec<BandEdge>,
-    sub: Vec<BandEdge>,
     cuts: Vec<f64>,
     cells: RowAcc,
 }
@@ -192,9 +212,10 @@ impl CoverageRasterizer {
         })
     }
 
-    /// The sweep shared by the streaming forms: snaps, builds the edge table, and for each
-    /// clip-relative row `j` the polygon touches accumulates the row's cells and calls
-    /// `finish(cells, j, w)`, which must return every cell to 0.
+    /// The sweep shared by the streaming forms: snaps, collects the edges and the event ys,
+    /// and sweeps the bands between consecutive events (module docs), accumulating each
+    /// clip-relative row `j` that boundaries cross and then calling `finish(cells, j, w)`,
+    /// which must return every cell to 0.
     fn sweep(
         &mut self,
         contours: &[Vec<[f64; 2]>],
@@ -202,65 +223,89 @@ impl CoverageRasterizer {
         clip: Rect,
         mut finish: impl FnMut(&mut RowAcc, i64, usize),
     ) -> Result<(), RasterError> {
-        snap_contours(contours, &mut self.snapped)?;
+        let w = clip.width();
+        let hf = clip.height() as f64;
+        // Local coordinates: u = X/256 − (cx0 − ½), exact in f64 (|X| ≤ 2^48, 8 fraction bits).
+        let ox = clip.x0 as f64 - 0.5;
+        let oy = clip.y0 as f64 - 0.5;
+        let s = 1.0 / SUBPIXEL as f64;
+        let wf = w as f64;
+        self.edges.clear();
+        // Snap every vertex (checking all of them before any output) and collect the
+        // non-horizontal edges of the contours of 3 or more vertices, each closed from its
+        // last vertex back to its first, as `edge_table::for_each_edge` walks them.
+        let sp = |p: &[f64; 2]| -> Result<(f64, i64), RasterError> {
+            let x = snap_fast(p[0])?;
+            let y = snap_fast(p[1])?;
+            Ok((x as f64 * s - ox, y))
+        };
+        for c in contours {
+            let Some(last) = c.last() else { continue };
+            if c.len() < 3 {
+                for p in c {
+                    sp(p)?;
+                }
+                continue;
+            }
+            let mut prev = sp(last)?;
+            for p in c {
+                let q = sp(p)?;
+                if q.1 != prev.1 {
+                    let (top, bot, winding) = if q.1 > prev.1 {
+                        (prev, q, 1)
+                    } else {
+                        (q, prev, -1)
+                    };
+                    let (x0, y0) = (top.0, top.1 as f64 * s - oy);
+                    let (x1, y1) = (bot.0, bot.1 as f64 * s - oy);
+                    // Edges above or below the clip's rows cover none of them; edges
+                    // wholly right of the clip only bound area right of it.
+                    if !(y1 <= 0.0 || y0 >= hf || (x0 >= wf && x1 >= wf)) {
+                        self.edges.push(FloatEdge {
+                            x0,
+                            y0,
+                            x1,
+                            y1,
+                            dxdy: (x1 - x0) / (y1 - y0),
+                            xa: 0.0,
+                            xb: 0.0,
+                            py: 0.0,
+                            px: 0.0,
+                            winding,
+                            pw: 0,
+                        });
+                    }
+                }
+                prev = q;
+            }
+        }
         if clip.is_empty() {
             return Ok(());
         }
-        let w = clip.width();
-        let h = clip.height();
+        if self.edges.len() > u32::MAX as usize {
+            return Err(RasterError::OutOfRange(format!(
+                "{} polygon edges exceed the rasterizer's u32 edge index",
+                self.edges.len()
+            )));
+        }
         if w > MAX_PIXELS as i64 {
             return Err(RasterError::OutOfRange(format!(
                 "coverage clip width {w} exceeds {MAX_PIXELS}"
             )));
         }
         let w = w as usize;
-        // Local coordinates: u = X/256 − (cx0 − ½), exact in f64 (|X| ≤ 2^48, 8 fraction bits).
-        let ox = clip.x0 as f64 - 0.5;
-        let oy = clip.y0 as f64 - 0.5;
-        let s = 1.0 / SUBPIXEL as f64;
-        let wf = w as f64;
-        let (mut r0, mut r1) = (i64::MAX, i64::MIN);
-        let conv = |p: SnappedPoint| (p.x as f64 * s - ox, p.y as f64 * s - oy);
-        let rows_of = |y0: f64, y1: f64| -> (i64, i64) {
-            let first = (y0.floor() as i64).max(0);
-            let last = ((y1.ceil() as i64) - 1).min(h - 1);
-            (first, last)
-        };
-        for_each_edge(&self.snapped, |e| {
-            let (_, y0) = conv(e.top);
-            let (_, y1) = conv(e.bot);
-            let (a, b) = rows_of(y0, y1);
-            if a <= b {
-                r0 = r0.min(a);
-                r1 = r1.max(b + 1);
-            }
-        });
-        if r0 >= r1 {
+        if self.edges.is_empty() {
             return Ok(());
         }
-        self.table.reset(r0, (r1 - r0) as usize);
-        let table = &mut self.table;
-        for_each_edge(&self.snapped, |e| {
-            let (x0, y0) = conv(e.top);
-            let (x1, y1) = conv(e.bot);
-            let (a, b) = rows_of(y0, y1);
-            if a > b || (x0 >= wf && x1 >= wf) {
-                // Edges wholly right of the clip only bound area right of it.
-                return;
-            }
-            table.insert(
-                a,
-                FloatEdge {
-                    x0,
-                    y0,
-                    x1,
-                    y1,
-                    dxdy: (x1 - x0) / (y1 - y0),
-                    winding: e.winding,
-                    last_row: b,
-                },
-            );
-        });
+        // Admission order: by top y, sorted as indices (the edges are large to move).
+        self.by_top.clear();
+        self.by_top.extend(0..self.edges.len() as u32);
+        {
+            let edges = &self.edges;
+            insertion_sort_by(&mut self.by_top, |&a, &b| {
+                edges[a as usize].y0 < edges[b as usize].y0
+            });
+        }
         // The cells are all 0 between calls (every row returns them to 0), so only a
         // change of width needs a reset.
         if self.cells.acc.len() != w + 2 {
@@ -278,24 +323,171 @@ impl CoverageRasterizer {
         self.cells.wlo = usize::MAX;
         self.cells.whi = 0;
         self.active.clear();
-        for j in r0..r1 {
-            let rel = (j - r0) as usize;
-            let mut it = self.table.head[rel];
-            while it != super::edge_table::NIL {
-                let i = it as usize;
-                self.active.push(self.table.edges[i]);
-                it = self.table.next[i];
+        let n = self.by_top.len();
+        let mut next = 0usize;
+        // The lowest bottom y of the active edges: no edge retires before it.
+        let mut min_end = f64::INFINITY;
+        // The sweep line: the top of the next band.
+        let mut ya = self.edges[self.by_top[0] as usize].y0.max(0.0);
+        // The row being accumulated: every pending piece starts in it.
+        let mut row = floor_i64(ya);
+        let mut fin = |cells: &mut RowAcc, row: i64| {
+            if cells.wlo <= cells.whi {
+                finish(cells, row, w);
             }
-            if !self.active.is_empty() {
-                self.row_strip(j as f64, rule, wf);
-                if self.cells.wlo <= self.cells.whi {
-                    finish(&mut self.cells, j, w);
+        };
+        loop {
+            self.advance_rows(ya, &mut row, wf, &mut fin);
+            // Retire the edges that end here (their last piece ends at `ya`) and admit the
+            // edges that start here.
+            if ya >= min_end {
+                min_end = f64::INFINITY;
+                // Compact the list in place; an edge that starts here takes the slot of
+                // one that ends here (at a vertex the contour passes through, the two have
+                // the same x, so the slot is already in order).
+                let mut wi = 0;
+                for r in 0..self.active.len() {
+                    let mut a = self.active[r];
+                    if a.y1 <= ya {
+                        a.flush(a.y1, &mut self.cells, wf);
+                        match self.by_top.get(next) {
+                            Some(&k) if self.edges[k as usize].y0 <= ya => {
+                                a = self.edges[k as usize];
+                                a.xb = a.x_at(ya);
+                                next += 1;
+                            }
+                            _ => continue,
+                        }
+                    }
+                    min_end = min_end.min(a.y1);
+                    self.active[wi] = a;
+                    wi += 1;
                 }
-                self.active.retain(|e| e.last_row > j);
+                self.active.truncate(wi);
+            }
+            let mut next_top = f64::INFINITY;
+            while next < n {
+                let e = self.edges[self.by_top[next] as usize];
+                if e.y0 > ya {
+                    next_top = e.y0;
+                    break;
+                }
+                min_end = min_end.min(e.y1);
+                // `band` takes an edge's x at the band's top from `xb`, its x at the
+                // previous band's bottom: the same y, so the same value.
+                let mut e = e;
+                e.xb = e.x_at(ya);
+                self.active.push(e);
+                next += 1;
+            }
+            if self.active.is_empty() {
+                if next == n {
+                    break;
+                }
+                ya = next_top;
+                continue;
+            }
+            // The band down to the next event: an edge's top or bottom, or the clip's
+            // bottom. Every active edge spans it.
+            let yb = next_top.min(min_end).min(hf);
+            self.band(ya, yb, rule, wf, &mut row, &mut fin);
+            ya = yb;
+            if ya >= hf {
+                break;
             }
         }
+        self.advance_rows(ya, &mut row, wf, &mut fin);
+        for a in &mut self.active {
+            a.flush(ya, &mut self.cells, wf);
+        }
+        fin(&mut self.cells, row);
         debug_assert!(self.cells.acc.iter().all(|&a| a == 0.0));
         Ok(())
+    }
+
+    /// Sweeps the band `[ya, yb]`, which every active edge spans: orders the edges at its
+    /// top, cuts it at the crossings (pairs whose order inverts between top and bottom) and
+    /// assigns the boundary weights of each crossing-free piece.
+    fn band(
+        &mut self,
+        ya: f64,
+        yb: f64,
+        rule: FillRule,
+        wf: f64,
+        row: &mut i64,
+        fin: &mut impl FnMut(&mut RowAcc, i64),
+    ) {
+        for a in &mut self.active {
+            // x at `ya`: `xb` holds it (the previous band's bottom, or set on admission).
+            a.xa = a.xb;
+            a.xb = a.x_at(yb);
+        }
+        insertion_sort_by(&mut self.active, |a, b| {
+            a.xa < b.xa || (a.xa == b.xa && a.xb < b.xb)
+        });
+        if !self.active.windows(2).any(|p| p[0].xb > p[1].xb) {
+            self.assign(ya, rule, wf);
+            return;
+        }
+        self.cuts.clear();
+        let n = self.active.len();
+        for i in 0..n {
+            let p = self.active[i];
+            for q in &self.active[i + 1..] {
+                if p.xb > q.xb {
+                    let da = q.xa - p.xa;
+                    let db = p.xb - q.xb;
+                    let t = da / (da + db);
+                    if t > 0.0 && t < 1.0 {
+                        self.cuts.push(t);
+                    }
+                }
+            }
+        }
+        self.cuts.push(0.0);
+        self.cuts.push(1.0);
+        insertion_sort_by(&mut self.cuts, |a, b| a < b);
+        self.cuts.dedup();
+        for c in 0..self.cuts.len() - 1 {
+            let (ta, tb) = (self.cuts[c], self.cuts[c + 1]);
+            let y = if ta == 0.0 { ya } else { ya + (yb - ya) * ta };
+            self.advance_rows(y, row, wf, fin);
+            // Order the piece by x at its middle (no two edges cross inside it). The first
+            // piece keeps the band's order at its top: no crossing comes before it ends.
+            if c > 0 {
+                let tm = 0.5 * (ta + tb);
+                insertion_sort_by(&mut self.active, |a, b| {
+                    a.xa + (a.xb - a.xa) * tm < b.xa + (b.xb - b.xa) * tm
+                });
+            }
+            self.assign(y, rule, wf);
+        }
+    }
+
+    /// Moves the sweep's row down to the one containing `y`: at every row boundary on the
+    /// way, the pending pieces are accumulated up to it and the finished row is handed to
+    /// `fin`. With no active edge the empty rows are skipped at once.
+    #[inline]
+    fn advance_rows(
+        &mut self,
+        y: f64,
+        row: &mut i64,
+        wf: f64,
+        fin: &mut impl FnMut(&mut RowAcc, i64),
+    ) {
+        while ((*row + 1) as f64) <= y {
+            if self.active.is_empty() {
+                fin(&mut self.cells, *row);
+                *row = floor_i64(y);
+                return;
+            }
+            let rb = (*row + 1) as f64;
+            for a in &mut self.active {
+                a.flush(rb, &mut self.cells, wf);
+            }
+            fin(&mut self.cells, *row);
+            *row += 1;
+        }
     }
 
     /// Coverage of every pixel of `clip`, row-major, into `out` (resized to the clip).
@@ -328,111 +520,32 @@ impl CoverageRasterizer {
         })
     }
 
-    /// Accumulates the exact inside area of the strip `[j, j+1]` into `acc`.
-    fn row_strip(&mut self, j: f64, rule: FillRule, wf: f64) {
-        let (top, bot) = (j, j + 1.0);
-        // Keep the active list ordered by x at the row's middle: it changes little from
-        // row to row, so this is near-linear, and every band below is then built nearly
-        // sorted (the order affects speed, and for coincident edges the f64 summation
-        // order; nothing else).
-        let mid = j + 0.5;
-        insertion_sort_by(&mut self.active, |a, b| a.x_at(mid) < b.x_at(mid));
-        self.ys.clear();
-        self.ys.push(top);
-        self.ys.push(bot);
-        for e in &self.active {
-            if e.y0 > top && e.y0 < bot {
-                self.ys.push(e.y0);
-            }
-            if e.y1 > top && e.y1 < bot {
-                self.ys.push(e.y1);
-            }
-        }
-        if self.ys.len() > 2 {
-            insertion_sort_by(&mut self.ys, |a, b| a < b);
-            self.ys.dedup();
-        }
-        for k in 0..self.ys.len() - 1 {
-            let (ya, yb) = (self.ys[k], self.ys[k + 1]);
-            self.band.clear();
-            for e in &self.active {
-                if e.y0 <= ya && e.y1 >= yb {
-                    self.band.push(BandEdge {
-                        xa: e.x_at(ya),
-                        xb: e.x_at(yb),
-                        winding: e.winding,
-                    });
-                }
-            }
-            if self.band.is_empty() {
-                continue;
-            }
-            insertion_sort_by(&mut self.band, |a, b| {
-                a.xa < b.xa || (a.xa == b.xa && a.xb < b.xb)
-            });
-            let crossing = self.band.windows(2).any(|p| p[0].xb > p[1].xb);
-            if !crossing {
-                let band = std::mem::take(&mut self.band);
-                self.emit_band(&band, ya, yb, rule, wf);
-                self.band = band;
-                continue;
-            }
-            // Cut the band at every crossing (pairs whose order inverts top to bottom).
-            self.cuts.clear();
-            let n = self.band.len();
-            for i in 0..n {
-                for k2 in i + 1..n {
-                    let (p, q) = (self.band[i], self.band[k2]);
-                    if p.xb > q.xb {
-                        let da = q.xa - p.xa;
-                        let db = p.xb - q.xb;
-                        let t = da / (da + db);
-                        if t > 0.0 && t < 1.0 {
-                            self.cuts.push(t);
-                        }
-                    }
-                }
-            }
-            self.cuts.push(0.0);
-            self.cuts.push(1.0);
-            insertion_sort_by(&mut self.cuts, |a, b| a < b);
-            self.cuts.dedup();
-            let band = std::mem::take(&mut self.band);
-            let mut sub = std::mem::take(&mut self.sub);
-            for c in 0..self.cuts.len() - 1 {
-                let (ta, tb) = (self.cuts[c], self.cuts[c + 1]);
-                sub.clear();
-                sub.extend(band.iter().map(|e| BandEdge {
-                    xa: e.xa + (e.xb - e.xa) * ta,
-                    xb: if tb == 1.0 {
-                        e.xb
-                    } else {
-                        e.xa + (e.xb - e.xa) * tb
-                    },
-                    winding: e.winding,
-                }));
-                let sya = ya + (yb - ya) * ta;
-                let syb = if tb == 1.0 { yb } else { ya + (yb - ya) * tb };
-                insertion_sort_by(&mut sub, |a, b| a.xa + a.xb < b.xa + b.xb);
-                self.emit_band(&sub, sya, syb, rule, wf);
-            }
-            self.band = band;
-            self.sub = sub;
-        }
-    }
-
-    /// Accumulates the boundaries of one crossing-free band whose edges are sorted left to
-    /// right.
-    fn emit_band(&mut self, band: &[BandEdge], ya: f64, yb: f64, rule: FillRule, wf: f64) {
+    /// Gives the active edges, ordered left to right over a crossing-free (sub-)band that
+    /// starts at `y`, their boundary weights: walking with the winding sum, +1 where the
+    /// fill rule's inside begins, −1 where it ends, 0 elsewhere. An edge whose weight
+    /// changes has its pending piece accumulated down to `y` and a new one started there.
+    #[inline]
+    fn assign(&mut self, y: f64, rule: FillRule, wf: f64) {
+        // The winding sum's inside test as a mask: non-zero tests every bit, even-odd bit 0.
+        let mask: i64 = match rule {
+            FillRule::NonZero => !0,
+            FillRule::EvenOdd => 1,
+        };
+        debug_assert!((-3..4).all(|k| ((k & mask) != 0) == rule.is_inside(k)));
         let mut wind: i64 = 0;
         let mut inside = false;
-        for e in band {
-            wind += e.winding as i64;
-            let now = rule.is_inside(wind);
-            if now != inside {
-                let w = if now { 1.0 } else { -1.0 };
-                self.cells.add_clipped(e.xa, ya, e.xb, yb, w, wf);
-                inside = now;
+        for a in &mut self.active {
+            wind += a.winding as i64;
+            let now = wind & mask != 0;
+            let w = now as i32 - inside as i32;
+            inside = now;
+            if a.pw != w {
+                a.flush(y, &mut self.cells, wf);
+                if a.pw == 0 {
+                    a.py = y;
+                    a.px = a.x_at(y);
+                }
+                a.pw = w;
             }
         }
     }
@@ -441,7 +554,7 @@ impl CoverageRasterizer {
 impl RowAcc {
     /// Accumulates a boundary clipped to `[0, W]` (see [`RowAcc::add_clipped_slow`]); the
     /// common case, a boundary inside the clip, goes straight to [`RowAcc::add_line`].
-    #[inline]
+    #[inline(always)]
     fn add_clipped(&mut self, xa: f64, ya: f64, xb: f64, yb: f64, w: f64, wf: f64) {
         if xa >= 0.0 && xb >= 0.0 && xa <= wf && xb <= wf {
             self.add_line(xa, ya, xb, yb, w);
@@ -451,6 +564,7 @@ impl RowAcc {
     }
 
     /// Splits a boundary at x = 0 and x = W and accumulates the clamped pieces.
+    #[inline(never)]
     fn add_clipped_slow(&mut self, xa: f64, ya: f64, xb: f64, yb: f64, w: f64, wf: f64) {
         for bound in [0.0, wf] {
             if (xa < bound && xb > bound) || (xa > bound && xb < bound) {
@@ -467,7 +581,7 @@ impl RowAcc {
     /// The cell accumulation of one segment with `0 <= x <= W`, `ya <= yb`, weight `w`:
     /// each column piece of the segment adds `dy·(c+1 − x_mid)` to cell `c` and
     /// `dy·(x_mid − c)` to cell `c+1`, so that the prefix sum is the area to its right.
-    #[inline]
+    #[inline(always)]
     fn add_line(&mut self, xa: f64, ya: f64, xb: f64, yb: f64, w: f64) {
         let d = (yb - ya) * w;
         if d == 0.0 {
@@ -484,6 +598,13 @@ impl RowAcc {
             self.mark(c, c + 2);
             return;
         }
+        self.add_line_cells(xl, xr, c0, d);
+    }
+
+    /// [`RowAcc::add_line`] for a segment `xl < xr` that spans several cells, from cell
+    /// `c0`, with signed height `d`.
+    #[inline(never)]
+    fn add_line_cells(&mut self, xl: f64, xr: f64, c0: f64, d: f64) {
         let inv = d / (xr - xl);
         let c1 = {
             // ceil(xr), exclusive end; xr >= 0.
@@ -494,19 +615,29 @@ impl RowAcc {
                 t
             }
         };
-        let mut c = c0 as i64 as usize;
+        let c = c0 as i64 as usize;
         self.mark(c, c1 + 1);
-        let acc = &mut self.acc;
-        while c < c1 {
-            let cf = c as f64;
-            let a = xl.max(cf);
-            let b = xr.min(cf + 1.0);
-            let dp = (b - a) * inv;
-            let xm = 0.5 * (a + b) - cf;
-            acc[c] += dp * (1.0 - xm);
-            acc[c + 1] += dp * xm;
-            c += 1;
+        // The segment crosses cells c..c1 (at least two): a partial first and last piece
+        // and full-width pieces between, each adding `dp·(1 − x_mid)` to its cell and
+        // `dp·x_mid` to the next; what goes to the next cell is carried in a register and
+        // added with that cell's own share. A full-width piece has dp = inv, x_mid = ½.
+        let acc = &mut self.acc[c..c1 + 1];
+        let b = c0 + 1.0;
+        let dp = (b - xl) * inv;
+        let xm = 0.5 * (xl + b) - c0;
+        acc[0] += dp * (1.0 - xm);
+        let mut carry = dp * xm;
+        let half = 0.5 * inv;
+        let last = c1 - c - 1;
+        for a in &mut acc[1..last] {
+            *a += carry + half;
+            carry = half;
         }
+        let cf = (c1 - 1) as f64;
+        let dp = (xr - cf) * inv;
+        let xm = 0.5 * (cf + xr) - cf;
+        acc[last] += carry + dp * (1.0 - xm);
+        acc[last + 1] += dp * xm;
     }
 
     /// Marks cells `a..b` (half-open, `a < b`) as written.
@@ -662,6 +793,28 @@ impl RowAcc {
     }
 }
 
+/// [`snap`] without its libm call: `round(v·256)`, ties away from zero, computed by
+/// truncation (`x − trunc(x)` is exact below 2^52) when `|v·256| <= 2^48`; every other value
+/// (out of range, NaN, ∞) goes to [`snap`] itself, so the results and errors are the same.
+#[inline(always)]
+fn snap_fast(v: f64) -> Result<i64, RasterError> {
+    let x = v * SUBPIXEL as f64;
+    if x.abs() <= MAX_SNAPPED as f64 {
+        let i = x as i64;
+        let f = x - i as f64;
+        Ok(i + (f >= 0.5) as i64 - (f <= -0.5) as i64)
+    } else {
+        snap(v)
+    }
+}
+
+/// `floor(v)` for `|v| < 2^62` without a libm call (the conversion truncates toward 0).
+#[inline(always)]
+fn floor_i64(v: f64) -> i64 {
+    let t = v as i64;
+    t - ((t as f64) > v) as i64
+}
+
 /// Sorts by a strict "less": insertion sort for the short lists of a band (the standard
 /// library's sort costs more on a few elements), the standard unstable sort beyond 32
 /// elements (so that a row crossed by thousands of edges is not quadratic).
@@ -690,5 +843,41 @@ fn insertion_sort_by<T: Copy>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
             j -= 1;
         }
         v[j] = cur;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// The libm-free snap is [`snap`]: on ties of every kind (±k/512 are exact halves of the
+    /// 1/256 grid), random values at several scales, the range limits and non-finite input.
+    #[test]
+    fn snap_fast_is_snap() {
+        let mut rng = Pcg64::seed_from_u64(256);
+        let mut vals: Vec<f64> = (-2000..=2000).map(|k| k as f64 / 512.0).collect();
+        for scale in [1.0, 1e3, 1e6, 1e9, 1e12] {
+            for _ in 0..2000 {
+                vals.push(rng.gen_range(-1.0..1.0) * scale);
+            }
+        }
+        let lim = MAX_SNAPPED as f64 / SUBPIXEL as f64;
+        for v in [
+            lim,
+            -lim,
+            lim + 1.0 / 1024.0,
+            lim + 1.0 / 256.0,
+            2.0 * lim,
+            1e300,
+        ] {
+            vals.push(v);
+            vals.push(-v);
+        }
+        vals.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0]);
+        for v in vals {
+            assert_eq!(snap_fast(v), snap(v), "{v:e}");
+        }
     }
 }

@@ -117,3 +117,32 @@ fn bench_polygon_is_exact_and_clip_independent() {
         }
     }
 }
+
+/// Bad vertices give the same error as `polygon_spans` (the first bad vertex in order
+/// decides), wherever they sit in the contour and whatever the clip.
+#[test]
+fn errors_match_polygon_spans() {
+    use scanray_raster::polygon_spans;
+    let (nan, inf, big) = (f64::NAN, f64::INFINITY, 1e300);
+    let cases: Vec<Vec<Vec<[f64; 2]>>> = vec![
+        vec![vec![[nan, 0.0], [1.0, 1.0], [big, 0.0]]],
+        vec![vec![[big, 0.0], [1.0, 1.0], [0.0, nan]]],
+        vec![vec![[0.0, 0.0], [1.0, inf], [2.0, 0.0]]],
+        vec![
+            vec![[0.0, 0.0], [1.0, 1.0]],
+            vec![[nan, 0.0], [1.0, 1.0], [2.0, 0.0]],
+        ],
+        vec![vec![[0.0, big]], vec![[0.0, 0.0], [1.0, 1.0], [2.0, nan]]],
+    ];
+    for c in &cases {
+        for clip in [Rect::new(0, 0, 4, 4), Rect::new(3, 3, 3, 3)] {
+            let a = polygon_coverage(c, FillRule::NonZero, clip).map(|_| ());
+            let b = polygon_spans(c, FillRule::NonZero, clip).map(|_| ());
+            assert_eq!(
+                std::mem::discriminant(&a.unwrap_err()),
+                std::mem::discriminant(&b.unwrap_err()),
+                "{c:?} {clip:?}"
+            );
+        }
+    }
+}

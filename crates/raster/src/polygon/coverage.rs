@@ -86,11 +86,22 @@ impl FloatEdge {
         }
     }
 
-    /// Accumulates the pending piece down to `y` (in the current row) and restarts it there.
+    /// x at `y` for `y > y0` (the sweep line below the edge's top; exact at the bottom).
+    #[inline(always)]
+    fn x_below(&self, y: f64) -> f64 {
+        if y >= self.y1 {
+            self.x1
+        } else {
+            self.x0 + (y - self.y0) * self.dxdy
+        }
+    }
+
+    /// Accumulates the pending piece down to `y` (in the current row, below the piece's
+    /// start) and restarts it there.
     #[inline(always)]
     fn flush(&mut self, y: f64, cells: &mut RowAcc, wf: f64) {
         if self.pw != 0 {
-            let x = self.x_at(y);
+            let x = self.x_below(y);
             cells.add_clipped(self.px, self.py, x, y, self.pw as f64, wf);
             self.py = y;
             self.px = x;
@@ -247,7 +258,16 @@ impl CoverageRasterizer {
                 }
                 continue;
             }
-            let mut prev = sp(last)?;
+            let mut prev = match sp(last) {
+                Ok(v) => v,
+                // Report the first bad vertex in order, as `snap_contours` does.
+                Err(e) => {
+                    for p in c {
+                        sp(p)?;
+                    }
+                    return Err(e);
+                }
+            };
             for p in c {
                 let q = sp(p)?;
                 if q.1 != prev.1 {
@@ -420,7 +440,7 @@ impl CoverageRasterizer {
         for a in &mut self.active {
             // x at `ya`: `xb` holds it (the previous band's bottom, or set on admission).
             a.xa = a.xb;
-            a.xb = a.x_at(yb);
+            a.xb = a.x_below(yb);
         }
         insertion_sort_by(&mut self.active, |a, b| {
             a.xa < b.xa || (a.xa == b.xa && a.xb < b.xb)

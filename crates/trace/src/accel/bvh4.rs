@@ -145,6 +145,94 @@ impl Node4 {
     }
 }
 
+/// A wide node of [`WideNode::WIDTH`] child boxes, as the shared collapse builds it.
+pub trait WideNode {
+    /// Children per node.
+    const WIDTH: usize;
+    /// A node with every lane empty (an inverted box no ray enters).
+    fn empty() -> Self;
+    /// Sets lane `lane` to child reference `child` with bounds `bounds`.
+    fn set(&mut self, lane: usize, child: u32, bounds: &Box3);
+}
+
+impl WideNode for Node4 {
+    const WIDTH: usize = 4;
+    fn empty() -> Self {
+        Node4 {
+            b: [
+                [f32::INFINITY; 4],
+                [f32::INFINITY; 4],
+                [f32::INFINITY; 4],
+                [f32::NEG_INFINITY; 4],
+                [f32::NEG_INFINITY; 4],
+                [f32::NEG_INFINITY; 4],
+            ],
+            child: [0; 4],
+        }
+    }
+    fn set(&mut self, lane: usize, child: u32, bounds: &Box3) {
+        self.child[lane] = child;
+        for axis in 0..3 {
+            self.b[axis][lane] = bounds.min[axis];
+            self.b[axis + 3][lane] = bounds.max[axis];
+        }
+    }
+}
+
+/// The greedy collapse of a binary tree into a `Nd::WIDTH`-wide one, shared by the four-
+/// and eight-wide BVHs (Wald et al. 2008; Embree): starting from a binary node's two
+/// children, the inner child of largest surface area is repeatedly replaced by its two
+/// children until there are `WIDTH` or only leaves remain; nodes go to `nodes` depth first,
+/// leaves become runs of [`Tri4`] packets in `tris` (`tri(k)` gives the k-th triangle of
+/// the leaf order and its id). Returns the root reference.
+pub fn collapse_greedy<Nd: WideNode>(
+    node: &BuildNode,
+    tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32),
+    nodes: &mut Vec<Nd>,
+    tris: &mut Vec<Tri4>,
+) -> u32 {
+    match node {
+        BuildNode::Leaf { start, count, .. } => {
+            let first = tris.len();
+            let items: Vec<_> = (*start as usize..(*start + *count) as usize)
+                .map(tri)
+                .collect();
+            for chunk in items.chunks(4) {
+                tris.push(Tri4::pack(chunk));
+            }
+            leaf_ref(first, tris.len() - first)
+        }
+        BuildNode::Inner { children, .. } => {
+            let mut kids: Vec<&BuildNode> = vec![&children[0], &children[1]];
+            while kids.len() < Nd::WIDTH {
+                let pick = kids
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, k)| matches!(k, BuildNode::Inner { .. }))
+                    .max_by(|a, b| {
+                        a.1.bounds()
+                            .half_area()
+                            .total_cmp(&b.1.bounds().half_area())
+                    })
+                    .map(|(i, _)| i);
+                let Some(i) = pick else { break };
+                let BuildNode::Inner { children: gc, .. } = kids[i] else {
+                    break;
+                };
+                kids[i] = &gc[0];
+                kids.insert(i + 1, &gc[1]);
+            }
+            let idx = nodes.len();
+            nodes.push(Nd::empty());
+            for (lane, k) in kids.iter().enumerate() {
+                let r = collapse_greedy(k, tri, nodes, tris);
+                nodes[idx].set(lane, r, &k.bounds());
+            }
+            idx as u32
+        }
+    }
+}
+
 /// The wide BVH over triangle packets.
 #[derive(Debug, Clone, Default)]
 pub struct Bvh4 {
@@ -157,75 +245,13 @@ pub struct Bvh4 {
 }
 
 impl Bvh4 {
-    /// Collapses `root`; `tri(k)` gives the k-th triangle of the leaf order and its id.
+    /// Collapses `root` ([`collapse_greedy`]); `tri(k)` gives the k-th triangle of the leaf
+    /// order and its id.
     pub fn collapse(root: &BuildNode, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> Self {
         let mut b = Bvh4::default();
-        let r = b.collapse_rec(root, tri);
+        let r = collapse_greedy(root, tri, &mut b.nodes, &mut b.tris);
         b.root = Some(r);
         b
-    }
-
-    fn collapse_rec(
-        &mut self,
-        node: &BuildNode,
-        tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32),
-    ) -> u32 {
-        match node {
-            BuildNode::Leaf { start, count, .. } => {
-                let first = self.tris.len();
-                let items: Vec<_> = (*start as usize..(*start + *count) as usize)
-                    .map(tri)
-                    .collect();
-                for chunk in items.chunks(4) {
-                    self.tris.push(Tri4::pack(chunk));
-                }
-                leaf_ref(first, self.tris.len() - first)
-            }
-            BuildNode::Inner { children, .. } => {
-                let mut kids: Vec<&BuildNode> = vec![&children[0], &children[1]];
-                while kids.len() < 4 {
-                    let pick = kids
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, k)| matches!(k, BuildNode::Inner { .. }))
-                        .max_by(|a, b| {
-                            a.1.bounds()
-                                .half_area()
-                                .total_cmp(&b.1.bounds().half_area())
-                        })
-                        .map(|(i, _)| i);
-                    let Some(i) = pick else { break };
-                    let BuildNode::Inner { children: gc, .. } = kids[i] else {
-                        break;
-                    };
-                    kids[i] = &gc[0];
-                    kids.insert(i + 1, &gc[1]);
-                }
-                let idx = self.nodes.len();
-                self.nodes.push(Node4 {
-                    b: [
-                        [f32::INFINITY; 4],
-                        [f32::INFINITY; 4],
-                        [f32::INFINITY; 4],
-                        [f32::NEG_INFINITY; 4],
-                        [f32::NEG_INFINITY; 4],
-                        [f32::NEG_INFINITY; 4],
-                    ],
-                    child: [0; 4],
-                });
-                for (lane, k) in kids.iter().enumerate() {
-                    let r = self.collapse_rec(k, tri);
-                    let bb: Box3 = k.bounds();
-                    let n = &mut self.nodes[idx];
-                    n.child[lane] = r;
-                    for axis in 0..3 {
-                        n.b[axis][lane] = bb.min[axis];
-                        n.b[axis + 3][lane] = bb.max[axis];
-                    }
-                }
-                idx as u32
-            }
-        }
     }
 
     /// Closest hit, with the lane backend `L`.

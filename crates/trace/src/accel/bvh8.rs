@@ -1,9 +1,10 @@
 //! An eight-wide BVH collapsed from the binary SAH tree, with 8-lane node tests
 //! (AVX2 when the CPU has it, a scalar fallback otherwise) and 4-wide triangle leaves.
 //!
-//! Collapse (Wald et al. 2008, "Getting rid of packets"; Embree's BVH8): starting from a
-//! binary node's two children, the inner child of largest surface area is repeatedly
-//! replaced by its two children until there are eight or only leaves remain. A node holds
+//! Collapse ([`collapse_greedy`], shared with [`super::bvh4`]; Wald et al. 2008, "Getting
+//! rid of packets"; Embree's BVH8): starting from a binary node's two children, the inner
+//! child of largest surface area is repeatedly replaced by its two children until there are
+//! eight or only leaves remain. A node holds
 //! its eight child boxes in SoA layout (`b[plane][lane]`: min x, y, z, max x, y, z), so one
 //! [`Lanes8`] operation tests eight boxes; nodes are 256 bytes, 64-byte aligned (four cache
 //! lines, boxes first). Leaves are runs of [`Tri4`] packets in traversal order.
@@ -19,7 +20,7 @@
 //! order (no fused multiply-add), so they return bit-identical results.
 
 use super::build::{Box3, BuildNode};
-use super::bvh4::{leaf_range, leaf_ref, TravRay, SLAB_SCALE, STACK};
+use super::bvh4::{collapse_greedy, leaf_range, TravRay, WideNode, SLAB_SCALE, STACK};
 use super::simd::{prefetch, Lanes, Lanes8};
 use super::triangle::{RayPre, Tri4};
 use super::{Hit32, Ray32};
@@ -37,6 +38,20 @@ pub struct Node8 {
     pub b: [[f32; WIDTH]; 6],
     /// Inner node index, or [`LEAF`]-tagged packet range; unused lanes have empty boxes.
     pub child: [u32; WIDTH],
+}
+
+impl WideNode for Node8 {
+    const WIDTH: usize = WIDTH;
+    fn empty() -> Self {
+        Node8::EMPTY
+    }
+    fn set(&mut self, lane: usize, child: u32, bounds: &Box3) {
+        self.child[lane] = child;
+        for axis in 0..3 {
+            self.b[axis][lane] = bounds.min[axis];
+            self.b[axis + 3][lane] = bounds.max[axis];
+        }
+    }
 }
 
 impl Node8 {
@@ -140,65 +155,13 @@ pub struct Bvh8 {
 }
 
 impl Bvh8 {
-    /// Collapses `root`; `tri(k)` gives the k-th triangle of the leaf order and its id.
+    /// Collapses `root` ([`collapse_greedy`]); `tri(k)` gives the k-th triangle of the leaf
+    /// order and its id.
     pub fn collapse(root: &BuildNode, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> Self {
         let mut b = Bvh8::default();
-        let r = b.collapse_rec(root, tri);
+        let r = collapse_greedy(root, tri, &mut b.nodes, &mut b.tris);
         b.root = Some(r);
         b
-    }
-
-    fn collapse_rec(
-        &mut self,
-        node: &BuildNode,
-        tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32),
-    ) -> u32 {
-        match node {
-            BuildNode::Leaf { start, count, .. } => {
-                let first = self.tris.len();
-                let items: Vec<_> = (*start as usize..(*start + *count) as usize)
-                    .map(tri)
-                    .collect();
-                for chunk in items.chunks(4) {
-                    self.tris.push(Tri4::pack(chunk));
-                }
-                leaf_ref(first, self.tris.len() - first)
-            }
-            BuildNode::Inner { children, .. } => {
-                let mut kids: Vec<&BuildNode> = vec![&children[0], &children[1]];
-                while kids.len() < WIDTH {
-                    let pick = kids
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, k)| matches!(k, BuildNode::Inner { .. }))
-                        .max_by(|a, b| {
-                            a.1.bounds()
-                                .half_area()
-                                .total_cmp(&b.1.bounds().half_area())
-                        })
-                        .map(|(i, _)| i);
-                    let Some(i) = pick else { break };
-                    let BuildNode::Inner { children: gc, .. } = kids[i] else {
-                        break;
-                    };
-                    kids[i] = &gc[0];
-                    kids.insert(i + 1, &gc[1]);
-                }
-                let idx = self.nodes.len();
-                self.nodes.push(Node8::EMPTY);
-                for (lane, k) in kids.iter().enumerate() {
-                    let r = self.collapse_rec(k, tri);
-                    let bb: Box3 = k.bounds();
-                    let n = &mut self.nodes[idx];
-                    n.child[lane] = r;
-                    for axis in 0..3 {
-                        n.b[axis][lane] = bb.min[axis];
-                        n.b[axis + 3][lane] = bb.max[axis];
-                    }
-                }
-                idx as u32
-            }
-        }
     }
 
     /// Closest hit with node backend `N` and triangle backend `L`, reusing `stack`.

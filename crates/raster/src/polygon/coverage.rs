@@ -367,21 +367,28 @@ impl CoverageRasterizer {
                 // the same x, so the slot is already in order).
                 let mut wi = 0;
                 for r in 0..self.active.len() {
-                    let mut a = self.active[r];
+                    let a = &mut self.active[r];
                     if a.y1 <= ya {
-                        a.flush(a.y1, &mut self.cells, wf);
+                        let y1 = a.y1;
+                        a.flush(y1, &mut self.cells, wf);
                         match self.by_top.get(next) {
                             Some(&k) if self.edges[k as usize].y0 <= ya => {
-                                a = self.edges[k as usize];
-                                a.xb = a.x_at(ya);
+                                let mut e = self.edges[k as usize];
+                                e.xb = e.x_at(ya);
+                                min_end = min_end.min(e.y1);
+                                self.active[wi] = e;
+                                wi += 1;
                                 next += 1;
                             }
-                            _ => continue,
+                            _ => {}
                         }
+                    } else {
+                        min_end = min_end.min(a.y1);
+                        if wi != r {
+                            self.active[wi] = self.active[r];
+                        }
+                        wi += 1;
                     }
-                    min_end = min_end.min(a.y1);
-                    self.active[wi] = a;
-                    wi += 1;
                 }
                 self.active.truncate(wi);
             }

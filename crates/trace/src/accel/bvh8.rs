@@ -20,7 +20,7 @@
 //! order (no fused multiply-add), so they return bit-identical results.
 
 use super::build::{Box3, BuildNode};
-use super::bvh4::{collapse_greedy, leaf_range, TravRay, WideNode, SLAB_SCALE, STACK};
+use super::bvh4::{collapse_greedy, leaf_range, leaf_ref, TravRay, WideNode, SLAB_SCALE, STACK};
 use super::simd::{prefetch, Lanes, Lanes8};
 use super::triangle::{RayPre, Tri4};
 use super::{Hit32, Ray32};
@@ -143,6 +143,124 @@ fn fixed<T: Copy + Default>(stack: &mut Vec<T>) -> &mut [T] {
     &mut stack[..]
 }
 
+/// Largest leaf of the collapse (two packets).
+pub const COLLAPSE_MAX_LEAF: u32 = 8;
+/// SAH cost of a wide node test relative to a packet test (the collapse's cost model).
+const NODE_COST: f32 = 1.0;
+
+/// What a binary subtree becomes when it may use `i` slots of a wide node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Choice {
+    /// One slot: a leaf holding all its triangles.
+    Leaf,
+    /// One slot: a wide node whose slots hold the left child's subtree in `k` slots and
+    /// the right's in `8 − k`.
+    Node(u8),
+    /// `i` slots: the left child's subtree in `k`, the right's in `i − k`.
+    Split(u8),
+    /// `i` slots: as with `i − 1`.
+    Fewer,
+}
+
+/// The SAH-optimal collapse of a binary tree into an eight-wide one (Ylitie, Karras,
+/// Laine 2017, "Efficient incoherent ray traversal on GPUs through compressed wide BVHs",
+/// §3.1), by dynamic programming over the binary nodes: `cost[i − 1]` is the least SAH cost
+/// (half-areas × unit test costs: a wide node [`NODE_COST`], a packet of four triangles 1)
+/// of representing a subtree in at most `i` slots of its parent. One slot holds a leaf (a
+/// subtree of at most [`COLLAPSE_MAX_LEAF`] triangles, which may merge binary leaves) or a
+/// new wide node, whose eight slots are shared between the two children; `i > 1` slots are
+/// shared between the children directly. Unlike the greedy collapse (open the largest child
+/// until eight), it fills nodes where that pays and merges small leaves.
+#[derive(Debug)]
+struct Plan {
+    cost: [f32; WIDTH],
+    choice: [Choice; WIDTH],
+    bounds: Box3,
+    /// The subtree's triangles: `start..start + count` of the leaf order.
+    start: u32,
+    count: u32,
+    kids: Option<Box<[Plan; 2]>>,
+}
+
+impl Plan {
+    fn new(node: &BuildNode) -> Plan {
+        match node {
+            BuildNode::Leaf {
+                bounds,
+                start,
+                count,
+            } => {
+                let c = bounds.half_area() * count.div_ceil(4) as f32;
+                Plan {
+                    cost: [c; WIDTH],
+                    choice: [Choice::Leaf; WIDTH],
+                    bounds: *bounds,
+                    start: *start,
+                    count: *count,
+                    kids: None,
+                }
+            }
+            BuildNode::Inner {
+                bounds, children, ..
+            } => {
+                let (l, r) = (Plan::new(&children[0]), Plan::new(&children[1]));
+                let (start, count) = (l.start.min(r.start), l.count + r.count);
+                let area = bounds.half_area();
+                let mut cost = [f32::INFINITY; WIDTH];
+                let mut choice = [Choice::Fewer; WIDTH];
+                // Both children in `i` slots: the best split of them.
+                let best_split = |i: usize| {
+                    (1..i)
+                        .map(|k| (l.cost[k - 1] + r.cost[i - k - 1], k))
+                        .fold((f32::INFINITY, 1), |a, b| if b.0 < a.0 { b } else { a })
+                };
+                let (c_int, k_int) = best_split(WIDTH);
+                let c_node = area * NODE_COST + c_int;
+                let c_leaf = if count <= COLLAPSE_MAX_LEAF {
+                    area * count.div_ceil(4) as f32
+                } else {
+                    f32::INFINITY
+                };
+                if c_leaf <= c_node {
+                    (cost[0], choice[0]) = (c_leaf, Choice::Leaf);
+                } else {
+                    (cost[0], choice[0]) = (c_node, Choice::Node(k_int as u8));
+                }
+                for i in 2..=WIDTH {
+                    let (c, k) = best_split(i);
+                    if c < cost[i - 2] {
+                        (cost[i - 1], choice[i - 1]) = (c, Choice::Split(k as u8));
+                    } else {
+                        (cost[i - 1], choice[i - 1]) = (cost[i - 2], Choice::Fewer);
+                    }
+                }
+                Plan {
+                    cost,
+                    choice,
+                    bounds: *bounds,
+                    start,
+                    count,
+                    kids: Some(Box::new([l, r])),
+                }
+            }
+        }
+    }
+
+    /// Appends the slot contents of this subtree given `i` slots: `(subtree, as a leaf)`.
+    fn slots<'a>(&'a self, i: usize, out: &mut Vec<(&'a Plan, bool)>) {
+        match self.choice[i - 1] {
+            Choice::Fewer => self.slots(i - 1, out),
+            Choice::Split(k) => {
+                let kids = self.kids.as_ref().expect("a split plan has children");
+                kids[0].slots(k as usize, out);
+                kids[1].slots(i - k as usize, out);
+            }
+            Choice::Leaf => out.push((self, true)),
+            Choice::Node(_) => out.push((self, false)),
+        }
+    }
+}
+
 /// The eight-wide BVH over triangle packets.
 #[derive(Debug, Clone, Default)]
 pub struct Bvh8 {
@@ -155,9 +273,61 @@ pub struct Bvh8 {
 }
 
 impl Bvh8 {
-    /// Collapses `root` ([`collapse_greedy`]); `tri(k)` gives the k-th triangle of the leaf
-    /// order and its id.
+    /// Collapses `root` by the SAH-optimal cut ([`Plan`]); `tri(k)` gives the k-th
+    /// triangle of the leaf order and its id.
     pub fn collapse(root: &BuildNode, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> Self {
+        let plan = Plan::new(root);
+        let mut b = Bvh8::default();
+        let r = match plan.choice[0] {
+            Choice::Leaf => b.leaf(&plan, tri),
+            _ => b.emit_node(&plan, tri),
+        };
+        b.root = Some(r);
+        b
+    }
+
+    /// The packets of `plan`'s triangles, as a leaf reference.
+    fn leaf(&mut self, plan: &Plan, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> u32 {
+        let first = self.tris.len();
+        let items: Vec<_> = (plan.start as usize..(plan.start + plan.count) as usize)
+            .map(tri)
+            .collect();
+        for chunk in items.chunks(4) {
+            self.tris.push(Tri4::pack(chunk));
+        }
+        leaf_ref(first, self.tris.len() - first)
+    }
+
+    /// A wide node for `plan` (an inner binary node whose choice for one slot is a node).
+    fn emit_node(&mut self, plan: &Plan, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> u32 {
+        let Choice::Node(k) = plan.choice[0] else {
+            unreachable!("emit_node on a plan whose one-slot choice is not a node")
+        };
+        let kids = plan.kids.as_ref().expect("an inner plan has children");
+        let mut slots = Vec::with_capacity(WIDTH);
+        kids[0].slots(k as usize, &mut slots);
+        kids[1].slots(WIDTH - k as usize, &mut slots);
+        let idx = self.nodes.len();
+        self.nodes.push(Node8::EMPTY);
+        for (lane, &(sub, as_leaf)) in slots.iter().enumerate() {
+            let r = if as_leaf {
+                self.leaf(sub, tri)
+            } else {
+                self.emit_node(sub, tri)
+            };
+            let n = &mut self.nodes[idx];
+            n.child[lane] = r;
+            for axis in 0..3 {
+                n.b[axis][lane] = sub.bounds.min[axis];
+                n.b[axis + 3][lane] = sub.bounds.max[axis];
+            }
+        }
+        idx as u32
+    }
+
+    /// Collapses `root` greedily ([`collapse_greedy`], the first sessions' method); `tri(k)`
+    /// gives the k-th triangle of the leaf order and its id.
+    pub fn collapse_greedy(root: &BuildNode, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> Self {
         let mut b = Bvh8::default();
         let r = collapse_greedy(root, tri, &mut b.nodes, &mut b.tris);
         b.root = Some(r);
@@ -590,7 +760,8 @@ mod tests {
             .collect()
     }
 
-    fn bvh(tris: &[[[f32; 3]; 3]]) -> Bvh8 {
+    /// The BVH of `tris` by the SAH-optimal collapse, or the greedy one.
+    fn bvh_with(tris: &[[[f32; 3]; 3]], params: BuildParams, greedy: bool) -> Bvh8 {
         let prims = tris
             .iter()
             .enumerate()
@@ -605,9 +776,106 @@ mod tests {
                 }
             })
             .collect();
-        let tree = build(prims, BuildParams::default());
+        let tree = build(prims, params);
         let tri = |k: usize| (tris[tree.order[k] as usize], tree.order[k]);
-        Bvh8::collapse(tree.root.as_ref().unwrap(), &tri)
+        let root = tree.root.as_ref().unwrap();
+        if greedy {
+            Bvh8::collapse_greedy(root, &tri)
+        } else {
+            Bvh8::collapse(root, &tri)
+        }
+    }
+
+    /// The collapse's cost model evaluated on a finished tree, in f64: every wide node
+    /// costs NODE_COST × its box's half-area, every leaf its packet count × its box's.
+    fn model_cost(b: &Bvh8) -> f64 {
+        let half = |n: &Node8, l: usize| {
+            let d: [f64; 3] =
+                std::array::from_fn(|a| f64::from(n.b[a + 3][l]) - f64::from(n.b[a][l]));
+            d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
+        };
+        let root = b.root.unwrap();
+        if root & LEAF != 0 {
+            return 0.0; // a single leaf: nothing to choose
+        }
+        // The root node's own box: the union of its children's.
+        let r = &b.nodes[root as usize];
+        let lanes = r.child.iter().take_while(|&&c| c != 0).count();
+        let ext = |a: usize, f: fn(f32, f32) -> f32, init: f32| {
+            (0..lanes).map(|l| r.b[a][l]).fold(init, f)
+        };
+        let d: [f64; 3] = std::array::from_fn(|a| {
+            f64::from(ext(a + 3, f32::max, f32::NEG_INFINITY))
+                - f64::from(ext(a, f32::min, f32::INFINITY))
+        });
+        let mut cost = f64::from(NODE_COST) * (d[0] * d[1] + d[1] * d[2] + d[2] * d[0]);
+        for n in &b.nodes {
+            for l in 0..WIDTH {
+                let c = n.child[l];
+                if c == 0 {
+                    break;
+                }
+                cost += half(n, l)
+                    * if c & LEAF != 0 {
+                        leaf_range(c).len() as f64
+                    } else {
+                        f64::from(NODE_COST)
+                    };
+            }
+        }
+        cost
+    }
+
+    #[test]
+    fn sah_optimal_collapse_keeps_every_triangle_and_never_costs_more_than_greedy() {
+        let mut r = Pcg64::seed_from_u64(5);
+        for (n, tc) in [
+            (1usize, 1.0f32),
+            (9, 1.0),
+            (200, 1.0),
+            (200, 0.5),
+            (5000, 0.5),
+            (5000, 0.25),
+        ] {
+            let tris = soup(&mut r, n);
+            let params = BuildParams {
+                traversal_cost: tc,
+                ..BuildParams::default()
+            };
+            let (dp, greedy) = (
+                bvh_with(&tris, params, false),
+                bvh_with(&tris, params, true),
+            );
+            for b in [&dp, &greedy] {
+                // Every triangle exactly once, each leaf at most COLLAPSE_MAX_LEAF, and
+                // lanes filled from 0.
+                let mut ids: Vec<u32> = b
+                    .tris
+                    .iter()
+                    .flat_map(|p| p.prim.iter().copied().filter(|&i| i != u32::MAX))
+                    .collect();
+                ids.sort_unstable();
+                assert_eq!(ids, (0..n as u32).collect::<Vec<_>>(), "n = {n}");
+                for node in &b.nodes {
+                    let used = node.child.iter().take_while(|&&c| c != 0).count();
+                    assert!(
+                        used >= 2 || b.nodes.len() == 1,
+                        "n = {n}: node with {used} children"
+                    );
+                    assert!(node.child[used..].iter().all(|&c| c == 0));
+                    for &c in &node.child[..used] {
+                        if c & LEAF != 0 {
+                            assert!(leaf_range(c).len() * 4 <= 2 * COLLAPSE_MAX_LEAF as usize);
+                        }
+                    }
+                }
+            }
+            let (cd, cg) = (model_cost(&dp), model_cost(&greedy));
+            assert!(
+                cd <= cg * (1.0 + 1e-5),
+                "n = {n}, tc = {tc}: SAH-optimal {cd} > greedy {cg}"
+            );
+        }
     }
 
     #[test]
@@ -637,57 +905,59 @@ mod tests {
         let mut r = Pcg64::seed_from_u64(88);
         for n in [1usize, 6, 70, 3000] {
             let tris = soup(&mut r, n);
-            let b = bvh(&tris);
-            let rays: Vec<Ray32> = (0..2000)
-                .map(|_| {
-                    let o: [f32; 3] = std::array::from_fn(|_| r.gen_range(-2.0..2.0));
-                    let t: [f32; 3] = std::array::from_fn(|_| r.gen_range(-0.8..0.8));
-                    Ray32::new(o, std::array::from_fn(|a| t[a] - o[a]))
-                })
-                .collect();
-            let mut st = Vec::new();
-            let mut st2 = Vec::new();
-            let want: Vec<Hit32> = rays
-                .iter()
-                .map(|x| b.intersect_with::<Scalar8, Scalar4>(x, &mut st))
-                .collect();
-            let want_occ: Vec<bool> = rays
-                .iter()
-                .map(|x| b.occluded_with::<Scalar8, Scalar4>(x, &mut st2))
-                .collect();
-            assert!(n < 70 || want.iter().any(|h| h.is_hit()));
-            let mut out = vec![Hit32::MISS; rays.len()];
-            let mut occ = vec![false; rays.len()];
-            b.intersect_stream::<Scalar8, Vec4>(&rays, &mut out);
-            assert_eq!(out, want, "scalar-node stream, n = {n}");
-            b.occluded_stream::<Scalar8, Scalar4>(&rays, &mut occ);
-            assert_eq!(occ, want_occ, "scalar any-hit stream, n = {n}");
-            // Every backend this CPU has (the others fall back, and are tested where run).
-            for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
-                intersect8_isa(isa, &b, &rays, &mut out, &mut st);
-                assert_eq!(out, want, "{isa:?} one-ray traversal, n = {n}");
-                intersect8_stream_isa(isa, &b, &rays, &mut out);
-                assert_eq!(out, want, "{isa:?} stream, n = {n}");
-                occluded8_isa(isa, &b, &rays, &mut occ, &mut st2);
-                assert_eq!(occ, want_occ, "{isa:?} any-hit, n = {n}");
-                occluded8_stream_isa(isa, &b, &rays, &mut occ);
-                assert_eq!(occ, want_occ, "{isa:?} any-hit stream, n = {n}");
-                // Batches around the number of rays in flight: launch, retire and refill.
-                for len in [
-                    1,
-                    IN_FLIGHT - 1,
-                    IN_FLIGHT,
-                    IN_FLIGHT + 1,
-                    2 * IN_FLIGHT + 3,
-                ] {
-                    intersect8_stream_isa(isa, &b, &rays[..len], &mut out[..len]);
-                    assert_eq!(out[..len], want[..len], "{isa:?} stream of {len}, n = {n}");
-                    occluded8_stream_isa(isa, &b, &rays[..len], &mut occ[..len]);
-                    assert_eq!(
-                        occ[..len],
-                        want_occ[..len],
-                        "{isa:?} any-hit stream of {len}, n = {n}"
-                    );
+            for greedy in [false, true] {
+                let b = bvh_with(&tris, BuildParams::default(), greedy);
+                let rays: Vec<Ray32> = (0..2000)
+                    .map(|_| {
+                        let o: [f32; 3] = std::array::from_fn(|_| r.gen_range(-2.0..2.0));
+                        let t: [f32; 3] = std::array::from_fn(|_| r.gen_range(-0.8..0.8));
+                        Ray32::new(o, std::array::from_fn(|a| t[a] - o[a]))
+                    })
+                    .collect();
+                let mut st = Vec::new();
+                let mut st2 = Vec::new();
+                let want: Vec<Hit32> = rays
+                    .iter()
+                    .map(|x| b.intersect_with::<Scalar8, Scalar4>(x, &mut st))
+                    .collect();
+                let want_occ: Vec<bool> = rays
+                    .iter()
+                    .map(|x| b.occluded_with::<Scalar8, Scalar4>(x, &mut st2))
+                    .collect();
+                assert!(n < 70 || want.iter().any(|h| h.is_hit()));
+                let mut out = vec![Hit32::MISS; rays.len()];
+                let mut occ = vec![false; rays.len()];
+                b.intersect_stream::<Scalar8, Vec4>(&rays, &mut out);
+                assert_eq!(out, want, "scalar-node stream, n = {n}");
+                b.occluded_stream::<Scalar8, Scalar4>(&rays, &mut occ);
+                assert_eq!(occ, want_occ, "scalar any-hit stream, n = {n}");
+                // Every backend this CPU has (the others fall back, and are tested where run).
+                for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
+                    intersect8_isa(isa, &b, &rays, &mut out, &mut st);
+                    assert_eq!(out, want, "{isa:?} one-ray traversal, n = {n}");
+                    intersect8_stream_isa(isa, &b, &rays, &mut out);
+                    assert_eq!(out, want, "{isa:?} stream, n = {n}");
+                    occluded8_isa(isa, &b, &rays, &mut occ, &mut st2);
+                    assert_eq!(occ, want_occ, "{isa:?} any-hit, n = {n}");
+                    occluded8_stream_isa(isa, &b, &rays, &mut occ);
+                    assert_eq!(occ, want_occ, "{isa:?} any-hit stream, n = {n}");
+                    // Batches around the number of rays in flight: launch, retire and refill.
+                    for len in [
+                        1,
+                        IN_FLIGHT - 1,
+                        IN_FLIGHT,
+                        IN_FLIGHT + 1,
+                        2 * IN_FLIGHT + 3,
+                    ] {
+                        intersect8_stream_isa(isa, &b, &rays[..len], &mut out[..len]);
+                        assert_eq!(out[..len], want[..len], "{isa:?} stream of {len}, n = {n}");
+                        occluded8_stream_isa(isa, &b, &rays[..len], &mut occ[..len]);
+                        assert_eq!(
+                            occ[..len],
+                            want_occ[..len],
+                            "{isa:?} any-hit stream of {len}, n = {n}"
+                        );
+                    }
                 }
             }
         }

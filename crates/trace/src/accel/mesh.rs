@@ -76,6 +76,9 @@ pub struct BuildOptions {
     pub keep_binary: bool,
     /// Compute [`AccelStats`].
     pub stats: bool,
+    /// Collapse the binary tree greedily (open the largest child until eight, the first
+    /// sessions' method) instead of by the SAH-optimal cut; for comparisons.
+    pub greedy_collapse: bool,
 }
 
 /// Build statistics.
@@ -180,7 +183,11 @@ impl Accel {
             let id = tree.order[k];
             (corners(id as usize), id)
         };
-        let wide = Bvh8::collapse(root, &tri);
+        let wide = if opts.greedy_collapse {
+            Bvh8::collapse_greedy(root, &tri)
+        } else {
+            Bvh8::collapse(root, &tri)
+        };
         let binary = opts
             .keep_binary
             .then(|| BinaryBvh::flatten(root, tree.order.len(), &tri));

@@ -732,7 +732,7 @@ pub fn unpremultiply(p: [u8; 4]) -> Rgba8 {
 /// where the classes do, which is harmless: every store starts on a pixel boundary of the
 /// span and writes the same colour. On the span lengths of the fill benches this costs one
 /// length-dependent branch per span instead of a vector loop and a scalar tail (a replay of
-/// the 40-gon's 1 631 spans: 5.6–6.2 µs against 7.5–8.8 µs for the per-pixel copy).
+/// the 40-gon's 1 631 spans: 5.4–6.3 µs against 7.1–8.8 µs for the per-pixel copy).
 #[inline]
 fn fill_opaque(span: &mut [u8], src: [u8; 4]) {
     let pat = pattern16(src);

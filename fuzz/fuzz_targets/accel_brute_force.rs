@@ -72,7 +72,11 @@ fuzz_target!(|data: &[u8]| {
         let got = accel.intersect1(ray);
         assert_eq!(got.t.to_bits(), want.to_bits(), "{ray:?}");
         assert_eq!(got, accel.intersect1_scalar(ray), "{ray:?}");
-        assert_eq!(greedy.intersect1(ray).t.to_bits(), want.to_bits(), "{ray:?}");
+        assert_eq!(
+            greedy.intersect1(ray).t.to_bits(),
+            want.to_bits(),
+            "{ray:?}"
+        );
         assert_eq!(accel.occluded1(ray), want.is_finite(), "{ray:?}");
     }
     let batch = accel.intersect_serial(&rays);

@@ -172,7 +172,9 @@ pub struct CoverageRasterizer {
     edges: Vec<FloatEdge>,
     /// Indices into `edges` by increasing top y.
     by_top: Vec<u32>,
+    /// The active edges, ordered left to right in the current band.
     active: Vec<FloatEdge>,
+    /// The crossing parameters that cut the current band.
     cuts: Vec<f64>,
     cells: RowAcc,
 }
@@ -494,8 +496,23 @@ impl CoverageRasterizer {
     /// Moves the sweep's row down to the one containing `y`: at every row boundary on the
     /// way, the pending pieces are accumulated up to it and the finished row is handed to
     /// `fin`. With no active edge the empty rows are skipped at once.
-    #[inline]
+    #[inline(always)]
     fn advance_rows(
+        &mut self,
+        y: f64,
+        row: &mut i64,
+        wf: f64,
+        fin: &mut impl FnMut(&mut RowAcc, i64),
+    ) {
+        // Most events and crossings fall inside the current row: test that inline.
+        if ((*row + 1) as f64) <= y {
+            self.advance_rows_to(y, row, wf, fin);
+        }
+    }
+
+    /// [`CoverageRasterizer::advance_rows`] past at least one row boundary.
+    #[inline(never)]
+    fn advance_rows_to(
         &mut self,
         y: f64,
         row: &mut i64,
@@ -551,7 +568,7 @@ impl CoverageRasterizer {
     /// starts at `y`, their boundary weights: walking with the winding sum, +1 where the
     /// fill rule's inside begins, −1 where it ends, 0 elsewhere. An edge whose weight
     /// changes has its pending piece accumulated down to `y` and a new one started there.
-    #[inline]
+    #[inline(always)]
     fn assign(&mut self, y: f64, rule: FillRule, wf: f64) {
         // The winding sum's inside test as a mask: non-zero tests every bit, even-odd bit 0.
         let mask: i64 = match rule {

@@ -2,7 +2,7 @@
 
 mod fill_oracle;
 
-use fill_oracle::{oracle_mask, spans_mask};
+use fill_oracle::assert_spans_match_oracle;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use scanray_raster::{polygon_spans, FillRule, RasterError, Rect};
@@ -25,19 +25,7 @@ fn tie_coord(rng: &mut Pcg64, lo: i32, hi: i32) -> f64 {
 
 fn check(contours: &[Vec<[f64; 2]>], rule: FillRule, clip: Rect) {
     let spans = polygon_spans(contours, rule, clip).unwrap();
-    let got = spans_mask(&spans, clip);
-    let want = oracle_mask(contours, rule, clip);
-    if got != want {
-        let w = clip.width() as usize;
-        let i = got.iter().zip(&want).position(|(a, b)| a != b).unwrap();
-        panic!(
-            "{rule:?} mismatch at pixel ({}, {}): got {} want {}; contours {contours:?}",
-            clip.x0 + (i % w) as i32,
-            clip.y0 + (i / w) as i32,
-            got[i],
-            want[i]
-        );
-    }
+    assert_spans_match_oracle(&spans, contours, rule, clip);
 }
 
 #[test]

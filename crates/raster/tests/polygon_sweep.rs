@@ -6,7 +6,7 @@
 
 mod fill_oracle;
 
-use fill_oracle::{oracle_mask, spans_mask};
+use fill_oracle::assert_spans_match_oracle;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use scanray_raster::{polygon_spans, FillRule, Rect, Span};
@@ -23,19 +23,7 @@ fn check(contours: &[Vec<[f64; 2]>], rule: FillRule, clip: Rect) {
         let (a, b): (&Span, &Span) = (&w[0], &w[1]);
         assert!(a.y < b.y || (a.y == b.y && a.x1 < b.x0), "{a:?} then {b:?}");
     }
-    let got = spans_mask(&spans, clip);
-    let want = oracle_mask(contours, rule, clip);
-    if got != want {
-        let w = clip.width() as usize;
-        let i = got.iter().zip(&want).position(|(a, b)| a != b).unwrap();
-        panic!(
-            "{rule:?} mismatch at pixel ({}, {}): got {} want {}; contours {contours:?}",
-            clip.x0 + (i % w) as i32,
-            clip.y0 + (i / w) as i32,
-            got[i],
-            want[i]
-        );
-    }
+    assert_spans_match_oracle(&spans, contours, rule, clip);
 }
 
 /// A coordinate on a coarse grid (many equal crossings and shared rows) or anywhere.

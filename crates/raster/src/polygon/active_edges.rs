@@ -110,6 +110,22 @@ pub struct EdgeSlope {
     pub succ: u32,
 }
 
+impl EdgeSlope {
+    /// The constant part of `e` (its last row fits `i32`: it is a row of the clip).
+    #[inline]
+    fn of(e: &ActiveEdge) -> Self {
+        debug_assert!(e.last >= i32::MIN as i64 && e.last <= i32::MAX as i64);
+        Self {
+            d: e.d,
+            qs: e.qs,
+            rs: e.rs,
+            last: e.last as i32,
+            winding: e.winding,
+            succ: e.succ,
+        }
+    }
+}
+
 /// The active edge list: the edges covering the current scanline, sorted by `q`, as a
 /// structure of arrays (see the module documentation).
 #[derive(Debug, Clone)]
@@ -269,15 +285,7 @@ impl ActiveEdgeList {
             out -= 1;
             q[out] = e.q;
             r[out] = e.r;
-            debug_assert!(e.last >= i32::MIN as i64 && e.last <= i32::MAX as i64);
-            slope[out] = EdgeSlope {
-                d: e.d,
-                qs: e.qs,
-                rs: e.rs,
-                last: e.last as i32,
-                winding: e.winding,
-                succ: e.succ,
-            };
+            slope[out] = EdgeSlope::of(&e);
             self.next_retire = self.next_retire.min(e.last);
         }
     }
@@ -392,14 +400,7 @@ impl ActiveEdgeList {
                 let e = table[s.succ as usize];
                 debug_assert!(!placed[s.succ as usize]);
                 placed[s.succ as usize] = true;
-                slope[k] = EdgeSlope {
-                    d: e.d,
-                    qs: e.qs,
-                    rs: e.rs,
-                    last: e.last as i32,
-                    winding: e.winding,
-                    succ: e.succ,
-                };
+                slope[k] = EdgeSlope::of(&e);
                 (e.q, e.r, e.last as i32)
             } else {
                 continue;

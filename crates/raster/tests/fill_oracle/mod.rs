@@ -93,6 +93,30 @@ pub fn spans_mask(spans: &[scanray_raster::Span], clip: Rect) -> Vec<bool> {
     m
 }
 
+/// Panics, naming the first differing pixel, unless `spans` (checked by [`spans_mask`]) fill
+/// exactly the oracle's inside pixels of `contours` under `rule` over `clip`.
+#[track_caller]
+pub fn assert_spans_match_oracle(
+    spans: &[scanray_raster::Span],
+    contours: &[Vec<[f64; 2]>],
+    rule: FillRule,
+    clip: Rect,
+) {
+    let got = spans_mask(spans, clip);
+    let want = oracle_mask(contours, rule, clip);
+    if got != want {
+        let w = clip.width() as usize;
+        let i = got.iter().zip(&want).position(|(a, b)| a != b).unwrap();
+        panic!(
+            "{rule:?} mismatch at pixel ({}, {}): got {} want {}; contours {contours:?}",
+            clip.x0 + (i % w) as i32,
+            clip.y0 + (i / w) as i32,
+            got[i],
+            want[i]
+        );
+    }
+}
+
 /// Sutherland–Hodgman: clip a polygon (f64) against the axis box, returning its signed
 /// area inside the box.
 pub fn clipped_signed_area(poly: &[(f64, f64)], x0: f64, y0: f64, x1: f64, y1: f64) -> f64 {

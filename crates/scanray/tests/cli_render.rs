@@ -292,6 +292,9 @@ fn mesh_loader_warnings_reach_the_user_with_the_scene_location() {
             && lines[0].contains("material 'light' is not defined; using the default material"),
         "{stderr}"
     );
+    // The mesh is named as the scene names it, not by its canonical absolute path.
+    let canonical = std::fs::canonicalize(&dir).unwrap();
+    assert!(!lines[0].contains(canonical.to_str().unwrap()), "{stderr}");
     assert_eq!(
         files_in(&dir)[..2],
         ["CornellBox-Glossy.mtl", "CornellBox-Glossy.obj"]

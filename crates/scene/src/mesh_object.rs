@@ -49,7 +49,9 @@ fn load(path: &std::path::Path) -> Result<Loaded, String> {
             }
         }
     }
-    let mesh = scanray_mesh::load(&key).map_err(|e| e.to_string())?;
+    // Loaded through the path as the scene names it (joined to the scene's directory), so
+    // that loader errors and warnings show that path, not the canonical absolute one.
+    let mesh = scanray_mesh::load(path).map_err(|e| e.to_string())?;
     let data = MeshData::new(
         mesh.positions,
         mesh.normals,

@@ -273,9 +273,7 @@ impl Canvas {
         if src[3] == 255 {
             fill_opaque(span, src);
         } else {
-            for px in span.chunks_exact_mut(4) {
-                blend_px(px, src, 255);
-            }
+            blend_run(span, src, 255);
         }
     }
 
@@ -319,21 +317,10 @@ impl Canvas {
         let px = &mut self.data[row + a as usize * 4..row + b as usize * 4];
         let cov = &cov[(a - x0 as i64) as usize..(b - x0 as i64) as usize];
         match space {
+            // The space decided once per row, not per pixel.
             BlendSpace::Srgb => {
-                // `blend_cov` with the space decided once: coverage 0 (or NaN, or one that
-                // quantizes to 0) leaves the pixel, full coverage of an opaque colour
-                // stores it; the same bytes as `blend_cov`.
-                let opaque = src[3] == 255;
                 for (d, &c) in px.chunks_exact_mut(4).zip(cov) {
-                    if c.is_nan() || c <= 0.0 {
-                        continue;
-                    }
-                    let c8 = (c.min(1.0) * 255.0 + 0.5) as u8;
-                    if c8 == 255 && opaque {
-                        d.copy_from_slice(&src);
-                    } else if c8 > 0 {
-                        blend_px(d, src, c8);
-                    }
+                    blend_cov_srgb(d, src, c);
                 }
             }
             BlendSpace::Linear => {
@@ -670,11 +657,11 @@ impl PolygonPainter {
                 } else {
                     self.spans.for_each_span(contours, rule, clip, |s| {
                         let row = s.y as usize * stride;
-                        for px in data[row + s.x0 as usize * 4..row + s.x1 as usize * 4]
-                            .chunks_exact_mut(4)
-                        {
-                            blend_px(px, src, 255);
-                        }
+                        blend_run(
+                            &mut data[row + s.x0 as usize * 4..row + s.x1 as usize * 4],
+                            src,
+                            255,
+                        )
                     })
                 }
             }
@@ -777,6 +764,23 @@ fn pattern16(src: [u8; 4]) -> [u8; 16] {
 /// has); shorter ones use [`fill_opaque`].
 const ROW_COPY_MIN_PX: usize = 64;
 
+/// [`blend_cov`] in sRGB: [`blend_px`] at the coverage rounded to 8 bits. Coverage that is
+/// NaN, not positive or rounds to 0 leaves the pixel (what `blend_px` at 0 gives), and
+/// coverage that rounds to 255 of an opaque colour stores it (what `blend_px` at 255 gives).
+#[inline]
+fn blend_cov_srgb(dst: &mut [u8], src: [u8; 4], cov: f32) {
+    // Also rejects NaN.
+    if cov.is_nan() || cov <= 0.0 {
+        return;
+    }
+    let c8 = (cov.min(1.0) * 255.0 + 0.5) as u8;
+    if c8 == 255 && src[3] == 255 {
+        dst.copy_from_slice(&src);
+    } else if c8 > 0 {
+        blend_px(dst, src, c8);
+    }
+}
+
 /// Blends with fractional coverage in the given space. `src` is `premultiply(color)`.
 #[inline]
 fn blend_cov(dst: &mut [u8], color: Rgba8, src: [u8; 4], cov: f32, space: BlendSpace) {
@@ -789,10 +793,7 @@ fn blend_cov(dst: &mut [u8], color: Rgba8, src: [u8; 4], cov: f32, space: BlendS
         return;
     }
     match space {
-        BlendSpace::Srgb => {
-            let c = (cov.min(1.0) * 255.0 + 0.5) as u8;
-            blend_px(dst, src, c);
-        }
+        BlendSpace::Srgb => blend_cov_srgb(dst, src, cov),
         BlendSpace::Linear => {
             let sa = color.a as f32 / 255.0 * cov.min(1.0);
             if sa <= 0.0 {

@@ -9,8 +9,9 @@
 //!    (into the root group's transform).
 //! 3. We walk the usvg tree ([`render`]): groups compose their transforms; a group with
 //!    opacity < 1 is rendered into a temporary layer which is then composited with that
-//!    opacity (SVG's group opacity is not the same as multiplying each child's opacity:
-//!    overlapping children must not show through each other). Each path is filled and/or
+//!    opacity, in the chosen blend space, over the box its children drew on (SVG's group
+//!    opacity is not the same as multiplying each child's opacity: overlapping children must
+//!    not show through each other). Each path is filled and/or
 //!    stroked, in its `paint-order`.
 //! 4. Fills: the path is mapped to device space and flattened within 0.1 px
 //!    ([`scanray_raster::path::flatten`]). Strokes are built in the path's *user* space (so that

@@ -6,11 +6,12 @@
 
 use crate::{SvgError, SvgOptions, Warning};
 use scanray_raster::path::{Affine, Path};
-use scanray_raster::{Antialias, Canvas, PolygonPainter};
+use scanray_raster::{Antialias, BlendSpace, Canvas, PolygonPainter};
 use scanray_raster::{Dash, FillRule, LineCap, LineJoin, Point, Rect, Rgba8, Stroke};
 use usvg::tiny_skia_path::PathSegment;
 
-/// The deepest group nesting rendered with layers (each layer is a full canvas).
+/// The deepest group nesting rendered with layers (each layer is a canvas-sized buffer, of
+/// which only the drawn region is ever touched).
 const MAX_LAYER_DEPTH: usize = 16;
 
 struct Ctx<'a> {
@@ -20,9 +21,30 @@ struct Ctx<'a> {
     warnings: Vec<Warning>,
     width: u32,
     height: u32,
+    /// The pixels the current canvas or layer may have had written since its group began:
+    /// the union of every fill's clipped bounding box. A layer is composited over this
+    /// region only, since every pixel outside it is still transparent.
+    dirty: Rect,
 }
 
 impl Ctx<'_> {
+    /// Adds `r` to the current layer's drawn region.
+    fn mark(&mut self, r: Rect) {
+        if r.is_empty() {
+            return;
+        }
+        self.dirty = if self.dirty.is_empty() {
+            r
+        } else {
+            Rect::new(
+                self.dirty.x0.min(r.x0),
+                self.dirty.y0.min(r.y0),
+                self.dirty.x1.max(r.x1),
+                self.dirty.y1.max(r.y1),
+            )
+        };
+    }
+
     fn warn(&mut self, message: String) {
         // Keep the list bounded on hostile input.
         if self.warnings.len() < 1000 {
@@ -72,6 +94,7 @@ pub fn render_tree(
         warnings: Vec::new(),
         width,
         height,
+        dirty: Rect::default(),
     };
     group(tree.root(), &device, &mut canvas, &mut ctx, 0)?;
     Ok((canvas, ctx.warnings))
@@ -134,9 +157,14 @@ fn group(
         if alpha == 0 {
             return Ok(());
         }
+        // The layer is zero-filled memory that the OS maps lazily: only the pages that the
+        // children draw on (and the composite reads) are ever touched.
         let mut layer = Canvas::new(ctx.width, ctx.height)?;
+        let outer = std::mem::take(&mut ctx.dirty);
         children(g, &ts, &mut layer, ctx, depth + 1)?;
-        composite(canvas, &layer, alpha);
+        let drawn = std::mem::replace(&mut ctx.dirty, outer);
+        composite(canvas, &layer, drawn, alpha, ctx.opts.blend);
+        ctx.mark(drawn);
         Ok(())
     } else {
         children(g, &ts, canvas, ctx, depth)
@@ -166,16 +194,35 @@ fn children(
     Ok(())
 }
 
-/// Source-over of a premultiplied layer with a group opacity.
-fn composite(dst: &mut Canvas, layer: &Canvas, alpha: u8) {
-    let w = layer.width() as usize;
-    for (i, px) in layer.data().chunks_exact(4).enumerate() {
-        if px[3] == 0 {
-            continue;
+/// Source-over of a premultiplied layer with a group opacity, over the region `drawn` (every
+/// layer pixel outside it is transparent), in the render's blend space: on the sRGB bytes
+/// with an 8-bit coverage as before, or in linear light.
+fn composite(dst: &mut Canvas, layer: &Canvas, drawn: Rect, alpha: u8, space: BlendSpace) {
+    let drawn = drawn.intersect(&layer.bounds());
+    let stride = layer.width() as usize * 4;
+    let data = layer.data();
+    // The drawn region is the union of the painter's clips, which bound every store.
+    debug_assert!(data.chunks_exact(4).enumerate().all(|(i, px)| {
+        let (x, y) = ((i % (stride / 4)) as i32, (i / (stride / 4)) as i32);
+        px[3] == 0 || drawn.contains(Point::new(x, y))
+    }));
+    if drawn.is_empty() {
+        return;
+    }
+    for y in drawn.y0..drawn.y1 {
+        let row = y as usize * stride;
+        let pixels = &data[row + drawn.x0 as usize * 4..row + drawn.x1 as usize * 4];
+        for (x, px) in (drawn.x0..).zip(pixels.chunks_exact(4)) {
+            if px[3] == 0 {
+                continue;
+            }
+            let p = Point::new(x, y);
+            let c = scanray_raster::canvas::unpremultiply([px[0], px[1], px[2], px[3]]);
+            match space {
+                BlendSpace::Srgb => dst.blend_pixel(p, c, alpha),
+                BlendSpace::Linear => dst.blend_coverage(p, c, alpha as f32 / 255.0, space),
+            }
         }
-        let p = Point::new((i % w) as i32, (i / w) as i32);
-        let c = scanray_raster::canvas::unpremultiply([px[0], px[1], px[2], px[3]]);
-        dst.blend_pixel(p, c, alpha);
     }
 }
 
@@ -331,6 +378,7 @@ fn fill(
         clamp((x1 + 0.5).ceil() + 1.0),
         clamp((y1 + 0.5).ceil() + 1.0),
     );
+    ctx.mark(bbox.intersect(&canvas.bounds()));
     // The painter streams exact coverage as runs (solid interiors as span fills) and
     // blends in the chosen space; the bounding box keeps supersampling's mask small.
     ctx.painter

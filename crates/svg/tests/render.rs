@@ -2,7 +2,7 @@
 //! layers, paint order, fill rules, `--width`, warnings for skipped features, and error
 //! positions.
 
-use scanray_raster::{Antialias, Canvas, Point, Rgba8};
+use scanray_raster::{Antialias, BlendSpace, Canvas, Point, Rgba8};
 use scanray_svg::{render_svg, SvgError, SvgOptions};
 
 fn render(svg: &str) -> Canvas {
@@ -61,6 +61,55 @@ fn group_opacity_uses_a_layer() {
     );
     assert_eq!(px(&d, 5, 5).a, 128);
     assert_eq!(px(&d, 15, 5).a, 192);
+}
+
+/// A translucent group is composited only over the region its children drew on; the result
+/// equals rendering the children alone on a transparent canvas (the layer) and compositing
+/// that whole canvas pixel by pixel over the background, in both blend spaces and every AA
+/// mode. The children are far apart, nested, transformed and stroked with miters, so a
+/// region that missed any of them would show.
+#[test]
+fn group_layer_composite_equals_whole_canvas_composite() {
+    let children = r##"<g transform="translate(3 4) rotate(20)">
+          <rect x="2" y="1" width="9" height="5" fill="#ff0000"/>
+          <path d="M40 3 L58 9 L41 14" fill="none" stroke="#00a0ff" stroke-width="3"
+                stroke-miterlimit="10"/>
+        </g>
+        <g opacity="0.7"><circle cx="50" cy="34" r="5" fill="#102030"/></g>
+        <rect x="1" y="33" width="3" height="3" fill="#00ff00" fill-opacity="0.5"/>"##;
+    let doc = |body: &str| {
+        format!(r##"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="40">{body}</svg>"##)
+    };
+    let background = r##"<rect x="0" y="0" width="64" height="40" fill="#c0b0a0"/>"##;
+    for aa in [Antialias::Exact, Antialias::Supersample(4), Antialias::None] {
+        for blend in [BlendSpace::Srgb, BlendSpace::Linear] {
+            let opts = SvgOptions {
+                aa,
+                blend,
+                ..SvgOptions::default()
+            };
+            let go = |body: &str| render_svg(doc(body).as_bytes(), &opts).unwrap().0;
+            let got = go(&format!(r#"{background}<g opacity="0.4">{children}</g>"#));
+            let layer = go(children);
+            let mut want = go(background);
+            for y in 0..40 {
+                for x in 0..64 {
+                    let p = Point::new(x, y);
+                    let c = layer.pixel(p).unwrap();
+                    if c.a == 0 {
+                        continue;
+                    }
+                    match blend {
+                        BlendSpace::Srgb => want.blend_pixel(p, c, 102),
+                        BlendSpace::Linear => want.blend_coverage(p, c, 102.0 / 255.0, blend),
+                    }
+                }
+            }
+            assert_eq!(got.data(), want.data(), "{aa:?} {blend:?}");
+            // The group is really translucent, and the background shows where it drew.
+            assert_ne!(got.data(), go(background).data(), "{aa:?} {blend:?}");
+        }
+    }
 }
 
 #[test]

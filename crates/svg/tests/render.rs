@@ -11,6 +11,20 @@ fn render(svg: &str) -> Canvas {
     c
 }
 
+/// The options of every antialiasing mode in both blend spaces.
+fn every_mode() -> Vec<SvgOptions> {
+    let aas = [Antialias::Exact, Antialias::Supersample(4), Antialias::None];
+    aas.into_iter()
+        .flat_map(|aa| {
+            [BlendSpace::Srgb, BlendSpace::Linear].map(|blend| SvgOptions {
+                aa,
+                blend,
+                ..SvgOptions::default()
+            })
+        })
+        .collect()
+}
+
 fn px(c: &Canvas, x: i32, y: i32) -> Rgba8 {
     c.pixel(Point::new(x, y)).unwrap()
 }
@@ -81,34 +95,28 @@ fn group_layer_composite_equals_whole_canvas_composite() {
         format!(r##"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="40">{body}</svg>"##)
     };
     let background = r##"<rect x="0" y="0" width="64" height="40" fill="#c0b0a0"/>"##;
-    for aa in [Antialias::Exact, Antialias::Supersample(4), Antialias::None] {
-        for blend in [BlendSpace::Srgb, BlendSpace::Linear] {
-            let opts = SvgOptions {
-                aa,
-                blend,
-                ..SvgOptions::default()
-            };
-            let go = |body: &str| render_svg(doc(body).as_bytes(), &opts).unwrap().0;
-            let got = go(&format!(r#"{background}<g opacity="0.4">{children}</g>"#));
-            let layer = go(children);
-            let mut want = go(background);
-            for y in 0..40 {
-                for x in 0..64 {
-                    let p = Point::new(x, y);
-                    let c = layer.pixel(p).unwrap();
-                    if c.a == 0 {
-                        continue;
-                    }
-                    match blend {
-                        BlendSpace::Srgb => want.blend_pixel(p, c, 102),
-                        BlendSpace::Linear => want.blend_coverage(p, c, 102.0 / 255.0, blend),
-                    }
+    for opts in every_mode() {
+        let (aa, blend) = (opts.aa, opts.blend);
+        let go = |body: &str| render_svg(doc(body).as_bytes(), &opts).unwrap().0;
+        let got = go(&format!(r#"{background}<g opacity="0.4">{children}</g>"#));
+        let layer = go(children);
+        let mut want = go(background);
+        for y in 0..40 {
+            for x in 0..64 {
+                let p = Point::new(x, y);
+                let c = layer.pixel(p).unwrap();
+                if c.a == 0 {
+                    continue;
+                }
+                match blend {
+                    BlendSpace::Srgb => want.blend_pixel(p, c, 102),
+                    BlendSpace::Linear => want.blend_coverage(p, c, 102.0 / 255.0, blend),
                 }
             }
-            assert_eq!(got.data(), want.data(), "{aa:?} {blend:?}");
-            // The group is really translucent, and the background shows where it drew.
-            assert_ne!(got.data(), go(background).data(), "{aa:?} {blend:?}");
         }
+        assert_eq!(got.data(), want.data(), "{aa:?} {blend:?}");
+        // The group is really translucent, and the background shows where it drew.
+        assert_ne!(got.data(), go(background).data(), "{aa:?} {blend:?}");
     }
 }
 
@@ -257,35 +265,29 @@ fn painter_output_equals_per_pixel_mask_blending() {
         ),
         (shifted(&b), FillRule::EvenOdd, Rgba8::rgb(0xf0, 0xa0, 0x00)),
     ];
-    for aa in [Antialias::Exact, Antialias::Supersample(4), Antialias::None] {
-        for blend in [BlendSpace::Srgb, BlendSpace::Linear] {
-            let opts = SvgOptions {
-                aa,
-                blend,
-                ..SvgOptions::default()
-            };
-            let (got, _) = render_svg(svg.as_bytes(), &opts).unwrap();
-            let mut want = Canvas::new(32, 32).unwrap();
-            let clip = Rect::new(0, 0, 32, 32);
+    for opts in every_mode() {
+        let (aa, blend) = (opts.aa, opts.blend);
+        let (got, _) = render_svg(svg.as_bytes(), &opts).unwrap();
+        let mut want = Canvas::new(32, 32).unwrap();
+        let clip = Rect::new(0, 0, 32, 32);
+        for (contours, rule, color) in &layers {
+            let mask = polygon_mask(contours, *rule, clip, aa).unwrap();
+            want.fill_coverage(clip, &mask, *color, blend).unwrap();
+        }
+        assert!(got == want, "{aa:?} {blend:?}");
+        if blend == BlendSpace::Srgb {
+            // And in sRGB, the 8-bit per-pixel blend of the original renderer.
+            let mut old = Canvas::new(32, 32).unwrap();
             for (contours, rule, color) in &layers {
                 let mask = polygon_mask(contours, *rule, clip, aa).unwrap();
-                want.fill_coverage(clip, &mask, *color, blend).unwrap();
-            }
-            assert!(got == want, "{aa:?} {blend:?}");
-            if blend == BlendSpace::Srgb {
-                // And in sRGB, the 8-bit per-pixel blend of the original renderer.
-                let mut old = Canvas::new(32, 32).unwrap();
-                for (contours, rule, color) in &layers {
-                    let mask = polygon_mask(contours, *rule, clip, aa).unwrap();
-                    for (i, &m) in mask.iter().enumerate() {
-                        let cov = (m.min(1.0) * 255.0).round() as u8;
-                        if cov > 0 {
-                            old.blend_pixel(Point::new(i as i32 % 32, i as i32 / 32), *color, cov);
-                        }
+                for (i, &m) in mask.iter().enumerate() {
+                    let cov = (m.min(1.0) * 255.0).round() as u8;
+                    if cov > 0 {
+                        old.blend_pixel(Point::new(i as i32 % 32, i as i32 / 32), *color, cov);
                     }
                 }
-                assert!(got == old, "{aa:?} vs the per-pixel blend");
             }
+            assert!(got == old, "{aa:?} vs the per-pixel blend");
         }
     }
 }

@@ -643,15 +643,15 @@ impl PolygonPainter {
                         self.color_row_px = src;
                     }
                     let color_row = &self.color_row;
-                    self.spans.for_each_row(contours, rule, clip, |y, spans| {
-                        let row = &mut data[y as usize * stride..(y as usize + 1) * stride];
-                        for s in spans {
-                            let span = &mut row[s.x0 as usize * 4..s.x1 as usize * 4];
-                            if span.len() >= ROW_COPY_MIN_PX * 4 {
-                                span.copy_from_slice(&color_row[..span.len()]);
-                            } else {
-                                fill_opaque(span, src);
-                            }
+                    // Opaque stores are idempotent, so the runs need not be merged where
+                    // they touch: they come straight from the sweep's sorted crossings.
+                    self.spans.for_each_run(contours, rule, clip, |y, x0, x1| {
+                        let row = y as usize * stride;
+                        let span = &mut data[row + x0 as usize * 4..row + x1 as usize * 4];
+                        if span.len() >= ROW_COPY_MIN_PX * 4 {
+                            span.copy_from_slice(&color_row[..span.len()]);
+                        } else {
+                            fill_opaque(span, src);
                         }
                     })
                 } else {

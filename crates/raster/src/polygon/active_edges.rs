@@ -453,6 +453,51 @@ impl ActiveEdgeList {
         }
     }
 
+    /// Emits the inside pixels of the current (sorted) list, clipped to `[cx0, cx1)`, as
+    /// the runs between consecutive crossings (EvenOdd) or boundaries (NonZero) without
+    /// merging those that touch: `emit(x0, x1)` with `x0 < x1`, disjoint and sorted.
+    #[inline(always)]
+    pub fn emit_runs<const EVEN_ODD: bool>(
+        &mut self,
+        cx0: i64,
+        cx1: i64,
+        emit: &mut impl FnMut(i64, i64),
+    ) {
+        if !EVEN_ODD && !self.bidx_valid {
+            self.find_boundaries();
+        }
+        if EVEN_ODD || self.all_bounds {
+            let mut pairs = self.q.chunks_exact(2);
+            for p in &mut pairs {
+                let (a, e) = (p[0].max(cx0), p[1].min(cx1));
+                if a < e {
+                    emit(a, e);
+                }
+            }
+            if let [a] = *pairs.remainder() {
+                let a = a.max(cx0);
+                if a < cx1 {
+                    emit(a, cx1);
+                }
+            }
+        } else {
+            let q = &self.q;
+            let mut pairs = self.bidx.chunks_exact(2);
+            for p in &mut pairs {
+                let (a, e) = (q[p[0] as usize].max(cx0), q[p[1] as usize].min(cx1));
+                if a < e {
+                    emit(a, e);
+                }
+            }
+            if let [i] = *pairs.remainder() {
+                let a = q[i as usize].max(cx0);
+                if a < cx1 {
+                    emit(a, cx1);
+                }
+            }
+        }
+    }
+
     /// The NonZero boundaries of the current order: the edges where the running winding
     /// turns zero or non-zero.
     #[inline(never)]
@@ -548,9 +593,71 @@ impl ScanlineFiller {
         clip: Rect,
         mut emit: impl FnMut(i32, &[Span]),
     ) -> Result<(), RasterError> {
+        let Some((ry0, ry1)) = self.prepare(contours, clip)? else {
+            return Ok(());
+        };
+        let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
+        let row = &mut self.row;
+        sweep(
+            &self.table,
+            &mut self.placed,
+            &mut self.ael,
+            ry0,
+            ry1,
+            |ael, y| {
+                row.clear();
+                let mut push = |s: Span| row.push(s);
+                match rule {
+                    FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut push),
+                    FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut push),
+                }
+                if !row.is_empty() {
+                    emit(y as i32, row);
+                }
+            },
+        );
+        Ok(())
+    }
+
+    /// Calls `emit(y, x0, x1)` with runs `[x0, x1)` of row `y` whose union is exactly the
+    /// inside pixels of [`ScanlineFiller::for_each_span`]: non-empty, inside `clip`,
+    /// disjoint and sorted by y then x, but not necessarily maximal (two runs of a row may
+    /// touch). For callers that only store pixels, where touching runs cost nothing extra
+    /// and merging them would: the runs come straight from the sorted crossings, with no
+    /// span buffer in between.
+    pub fn for_each_run(
+        &mut self,
+        contours: &[Vec<[f64; 2]>],
+        rule: FillRule,
+        clip: Rect,
+        mut emit: impl FnMut(i32, i32, i32),
+    ) -> Result<(), RasterError> {
+        let Some((ry0, ry1)) = self.prepare(contours, clip)? else {
+            return Ok(());
+        };
+        let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
+        let (table, placed, ael) = (&self.table, &mut self.placed, &mut self.ael);
+        match rule {
+            FillRule::NonZero => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+                ael.emit_runs::<false>(cx0, cx1, &mut |a, b| emit(y as i32, a as i32, b as i32))
+            }),
+            FillRule::EvenOdd => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+                ael.emit_runs::<true>(cx0, cx1, &mut |a, b| emit(y as i32, a as i32, b as i32))
+            }),
+        }
+        Ok(())
+    }
+
+    /// Snaps the vertices and fills the edge table for `clip`; returns the rows to sweep
+    /// (`None` when no edge covers a row of the clip). Leaves the active list empty.
+    fn prepare(
+        &mut self,
+        contours: &[Vec<[f64; 2]>],
+        clip: Rect,
+    ) -> Result<Option<(i64, i64)>, RasterError> {
         super::edge_table::snap_contours(contours, &mut self.snapped)?;
         if clip.is_empty() {
-            return Ok(());
+            return Ok(None);
         }
         let (cx0, cy0, cx1, cy1) = (
             clip.x0 as i64,
@@ -577,7 +684,7 @@ impl ScanlineFiller {
             }
         }
         if ry0 >= ry1 {
-            return Ok(());
+            return Ok(None);
         }
         self.table.reset(ry0, (ry1 - ry0) as usize);
         // Grid x of the last pixel centre inside the clip and of the first.
@@ -693,35 +800,8 @@ impl ScanlineFiller {
         }
         self.placed.clear();
         self.placed.resize(table.edges.len(), false);
-        let placed = &mut self.placed;
-        let row = &mut self.row;
-
-        let ael = &mut self.ael;
-        ael.clear();
-        for y in ry0..ry1 {
-            let rel = (y - ry0) as usize;
-            let mut it = table.head[rel];
-            while it != NIL {
-                if !placed[it as usize] {
-                    ael.queue(table.edges[it as usize]);
-                }
-                it = table.next[it as usize];
-            }
-            ael.merge_incoming();
-            row.clear();
-            let mut push = |s: Span| row.push(s);
-            match rule {
-                FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut push),
-                FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut push),
-            }
-            if !row.is_empty() {
-                emit(y as i32, row);
-            }
-            if y + 1 < ry1 {
-                ael.advance(y, &table.edges, placed);
-            }
-        }
-        Ok(())
+        self.ael.clear();
+        Ok(Some((ry0, ry1)))
     }
 
     /// All spans of the polygon inside `clip`, appended to `out`.
@@ -733,6 +813,35 @@ impl ScanlineFiller {
         out: &mut Vec<Span>,
     ) -> Result<(), RasterError> {
         self.for_each_span(contours, rule, clip, |s| out.push(s))
+    }
+}
+
+/// The sweep over rows `ry0..ry1` of a filled edge table: at each row the bucket's edges
+/// (those not already placed as successors) are merged into the active list, `row(ael, y)`
+/// reads the row, and the list advances to the next row.
+#[inline(always)]
+fn sweep(
+    table: &EdgeTable<ActiveEdge>,
+    placed: &mut [bool],
+    ael: &mut ActiveEdgeList,
+    ry0: i64,
+    ry1: i64,
+    mut row: impl FnMut(&mut ActiveEdgeList, i64),
+) {
+    for y in ry0..ry1 {
+        let rel = (y - ry0) as usize;
+        let mut it = table.head[rel];
+        while it != NIL {
+            if !placed[it as usize] {
+                ael.queue(table.edges[it as usize]);
+            }
+            it = table.next[it as usize];
+        }
+        ael.merge_incoming();
+        row(ael, y);
+        if y + 1 < ry1 {
+            ael.advance(y, &table.edges, placed);
+        }
     }
 }
 

@@ -712,47 +712,58 @@ pub fn unpremultiply(p: [u8; 4]) -> Rgba8 {
     Rgba8::new(f(p[0]), f(p[1]), f(p[2]), p[3])
 }
 
-/// Stores `src` into every pixel of `span` (a whole number of pixels) with 16-byte stores
-/// of the colour repeated four times, by size class: 1–3 pixels take three 4-byte stores
-/// (at 0, n/2 and n−1), 4–7 two 16-byte stores (at 0 and n−4), 8–16 four (at 0, 4, n−8,
-/// n−4), longer ones a 16-byte loop and one store ending at the last pixel. Stores overlap
-/// where the classes do, which is harmless: every store starts on a pixel boundary of the
-/// span and writes the same colour. On the span lengths of the fill benches this costs one
-/// length-dependent branch per span instead of a vector loop and a scalar tail (a replay of
-/// the 40-gon's 1 631 spans: 5.4–6.3 µs against 7.1–8.8 µs for the per-pixel copy).
+/// Stores `src` into every pixel of `span` (a whole number of pixels) with stores of the
+/// colour repeated, by size class, each class a fixed set of stores from the start and the
+/// same set ending at the last pixel: 1–3 pixels take three 4-byte stores (at 0, n/2 and
+/// n−1), 4–8 two 16-byte stores, 8–16 two 32-byte groups, 16–32 two 64-byte groups, 32–64
+/// two 128-byte groups; longer spans a 64-byte loop and one group ending at the last pixel.
+/// Stores overlap where the classes do, which is harmless: every store starts on a pixel
+/// boundary of the span and writes the same colour. Per span this costs a few
+/// length-dependent branches and no loop below 64 pixels (an earlier 16-byte loop for spans
+/// over 16 pixels was runtime-unrolled by the compiler, ~45 instructions for a 22-pixel
+/// span).
 #[inline]
 fn fill_opaque(span: &mut [u8], src: [u8; 4]) {
-    let pat = pattern16(src);
     let len = span.len();
-    let n = len / 4;
-    if n >= 8 {
-        if n > 16 {
-            let mut chunks = span.chunks_exact_mut(16);
-            for c in &mut chunks {
-                c.copy_from_slice(&pat);
+    debug_assert!(len % 4 == 0);
+    if len >= 32 {
+        let pat = pattern::<64>(src);
+        if len >= 128 {
+            if len > 256 {
+                let mut chunks = span.chunks_exact_mut(64);
+                for c in &mut chunks {
+                    c.copy_from_slice(&pat);
+                }
+                span[len - 64..].copy_from_slice(&pat);
+            } else {
+                span[..64].copy_from_slice(&pat);
+                span[64..128].copy_from_slice(&pat);
+                span[len - 128..len - 64].copy_from_slice(&pat);
+                span[len - 64..].copy_from_slice(&pat);
             }
-            span[len - 16..].copy_from_slice(&pat);
+        } else if len >= 64 {
+            span[..64].copy_from_slice(&pat);
+            span[len - 64..].copy_from_slice(&pat);
         } else {
-            span[..16].copy_from_slice(&pat);
-            span[16..32].copy_from_slice(&pat);
-            span[len - 32..len - 16].copy_from_slice(&pat);
-            span[len - 16..].copy_from_slice(&pat);
+            span[..32].copy_from_slice(&pat[..32]);
+            span[len - 32..].copy_from_slice(&pat[..32]);
         }
-    } else if n >= 4 {
+    } else if len >= 16 {
+        let pat = pattern::<16>(src);
         span[..16].copy_from_slice(&pat);
         span[len - 16..].copy_from_slice(&pat);
-    } else if n > 0 {
-        let h = n / 2 * 4;
+    } else if len > 0 {
+        let h = len / 8 * 4;
         span[..4].copy_from_slice(&src);
         span[h..h + 4].copy_from_slice(&src);
         span[len - 4..].copy_from_slice(&src);
     }
 }
 
-/// Four copies of a pixel.
+/// `N / 4` copies of a pixel.
 #[inline(always)]
-fn pattern16(src: [u8; 4]) -> [u8; 16] {
-    let mut p = [0u8; 16];
+fn pattern<const N: usize>(src: [u8; 4]) -> [u8; N] {
+    let mut p = [0u8; N];
     for c in p.chunks_exact_mut(4) {
         c.copy_from_slice(&src);
     }

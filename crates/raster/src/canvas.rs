@@ -725,7 +725,7 @@ pub fn unpremultiply(p: [u8; 4]) -> Rgba8 {
 #[inline]
 fn fill_opaque(span: &mut [u8], src: [u8; 4]) {
     let len = span.len();
-    debug_assert!(len % 4 == 0);
+    debug_assert!(len & 3 == 0, "a whole number of pixels");
     if len >= 32 {
         let pat = pattern::<64>(src);
         if len >= 128 {

@@ -143,9 +143,10 @@ pub struct ActiveEdgeList {
     incoming: Vec<ActiveEdge>,
     /// Scratch: the NonZero boundaries of the current row.
     bounds: Vec<i64>,
-    /// Indices of the NonZero boundary edges in the current order, valid while
-    /// `bidx_valid`; `all_bounds` when every edge is one.
+    /// Indices of the NonZero boundary edges in the current order (the first `nb`), valid
+    /// while `bidx_valid`; `all_bounds` when every edge is one.
     bidx: Vec<u32>,
+    nb: usize,
     bidx_valid: bool,
     all_bounds: bool,
 }
@@ -160,6 +161,7 @@ impl Default for ActiveEdgeList {
             incoming: Vec::new(),
             bounds: Vec::new(),
             bidx: Vec::new(),
+            nb: 0,
             bidx_valid: false,
             all_bounds: false,
         }
@@ -239,6 +241,34 @@ impl ActiveEdgeList {
     #[inline(never)]
     fn merge_queue(&mut self) {
         self.bidx_valid = false;
+        if self.incoming.len() <= 4 {
+            // Most buckets hold one or two edges (a local minimum of a contour): each is
+            // appended and moved down past the listed edges with a greater `q` (equal ones
+            // stay before it, and queued edges keep their order among themselves).
+            for e in self.incoming.drain(..) {
+                let s = EdgeSlope::of(&e);
+                self.q.push(e.q);
+                self.r.push(e.r);
+                self.slope.push(s);
+                let n = self.q.len();
+                let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
+                let mut j = n - 1;
+                while j > 0 && q[j - 1] > e.q {
+                    q[j] = q[j - 1];
+                    r[j] = r[j - 1];
+                    slope[j] = slope[j - 1];
+                    j -= 1;
+                }
+                q[j] = e.q;
+                r[j] = e.r;
+                slope[j] = s;
+                self.next_retire = self.next_retire.min(e.last);
+            }
+            if self.bounds.len() < self.q.len() {
+                self.bounds.resize(self.q.len(), 0);
+            }
+            return;
+        }
         // Buckets hold one or two edges at most vertices: an insertion sort skips the
         // general sort's set-up; big buckets take the O(k log k) sort.
         if self.incoming.len() <= 8 {
@@ -291,15 +321,18 @@ impl ActiveEdgeList {
     }
 
     /// Insertion sort by `q` (stable): linear when the list is nearly sorted, as it is
-    /// between neighbouring scanlines, where each swap is one crossing of two edges.
+    /// between neighbouring scanlines, where each swap is one crossing of two edges. The
+    /// cached NonZero boundaries stay valid when nothing moved.
     #[inline(never)]
     pub fn sort(&mut self) {
-        self.bidx_valid = false;
-        let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
-        for i in 1..q.len() {
+        let n = self.q.len();
+        let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
+        for i in 1..n {
             if q[i - 1] <= q[i] {
                 continue;
             }
+            // The order changed, and with it (possibly) the NonZero boundaries.
+            self.bidx_valid = false;
             let (cq, cr, cs) = (q[i], r[i], slope[i]);
             let mut j = i;
             while j > 0 && q[j - 1] > cq {
@@ -380,45 +413,55 @@ impl ActiveEdgeList {
 
     #[inline(never)]
     fn advance_retiring(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
-        self.bidx_valid = false;
-        let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
-        let mut k = 0;
+        let n = self.q.len();
+        let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
+        // Step every edge (a retiring one's state is overwritten or dropped below), then
+        // give each retiring edge's slot to its successor, in place; only edges without one
+        // (at a local maximum of their contour) leave the list, by compaction.
+        for i in 0..n {
+            let s = &slope[i];
+            (q[i], r[i]) = dda_step(q[i], r[i], s.d, s.qs, s.rs);
+        }
         let mut next = i64::MAX;
-        let mut prev = i64::MIN;
-        let mut disorder = false;
-        for i in 0..q.len() {
+        let mut dropped = false;
+        for i in 0..n {
             let s = slope[i];
-            let (nq, nr, last) = if s.last as i64 > y {
-                let (nq, nr) = dda_step(q[i], r[i], s.d, s.qs, s.rs);
-                // Until the first dropped edge, a kept edge stays in its slot and only its
-                // moving state is written.
-                if k != i {
-                    slope[k] = s;
-                }
-                (nq, nr, s.last)
+            if s.last as i64 > y {
+                next = next.min(s.last as i64);
             } else if s.succ != NIL {
                 let e = table[s.succ as usize];
                 debug_assert!(!placed[s.succ as usize]);
                 placed[s.succ as usize] = true;
-                slope[k] = EdgeSlope::of(&e);
-                (e.q, e.r, e.last as i32)
+                q[i] = e.q;
+                r[i] = e.r;
+                slope[i] = EdgeSlope::of(&e);
+                next = next.min(e.last);
             } else {
-                continue;
-            };
-            q[k] = nq;
-            r[k] = nr;
-            next = next.min(last as i64);
-            disorder |= nq < prev;
-            prev = nq;
-            k += 1;
+                dropped = true;
+            }
         }
-        q.truncate(k);
-        r.truncate(k);
-        slope.truncate(k);
+        // A successor has the winding of the edge it replaces (the edge table links only
+        // those), so the NonZero boundaries change only when an edge leaves (or, below,
+        // when the sort moves one).
+        if dropped {
+            self.bidx_valid = false;
+            // Successors start at y + 1, so `last > y` keeps exactly the edges that stay.
+            let mut k = 0;
+            for i in 0..n {
+                if slope[i].last as i64 > y {
+                    q[k] = q[i];
+                    r[k] = r[i];
+                    slope[k] = slope[i];
+                    k += 1;
+                }
+            }
+            self.q.truncate(k);
+            self.r.truncate(k);
+            self.slope.truncate(k);
+        }
         self.next_retire = next;
-        if disorder {
-            self.sort();
-        }
+        // Linear when nothing moved out of order.
+        self.sort();
     }
 
     /// Emits the maximal inside runs of the current (sorted) list on row `y`, clipped to
@@ -443,9 +486,9 @@ impl ActiveEdgeList {
             if self.all_bounds {
                 emit_pairs(&self.q, y as i32, cx0, cx1, emit);
             } else {
-                let m = self.bidx.len();
+                let m = self.nb;
                 let b = &mut self.bounds[..m];
-                for (b, &i) in b.iter_mut().zip(&self.bidx) {
+                for (b, &i) in b.iter_mut().zip(&self.bidx[..m]) {
                     *b = self.q[i as usize];
                 }
                 emit_pairs(&self.bounds[..m], y as i32, cx0, cx1, emit);
@@ -482,7 +525,7 @@ impl ActiveEdgeList {
             }
         } else {
             let q = &self.q;
-            let mut pairs = self.bidx.chunks_exact(2);
+            let mut pairs = self.bidx[..self.nb].chunks_exact(2);
             for p in &mut pairs {
                 let (a, e) = (q[p[0] as usize].max(cx0), q[p[1] as usize].min(cx1));
                 if a < e {
@@ -502,16 +545,23 @@ impl ActiveEdgeList {
     /// turns zero or non-zero.
     #[inline(never)]
     fn find_boundaries(&mut self) {
-        self.bidx.clear();
+        // Every index is written at the current count, which advances only at a boundary:
+        // no branch per edge.
+        let n = self.slope.len();
+        if self.bidx.len() < n {
+            self.bidx.resize(n, 0);
+        }
+        let b = &mut self.bidx[..n];
+        let mut k = 0;
         let mut wind: i64 = 0;
         for (i, s) in self.slope.iter().enumerate() {
             let w0 = wind;
             wind += s.winding as i64;
-            if (w0 == 0) != (wind == 0) {
-                self.bidx.push(i as u32);
-            }
+            b[k] = i as u32;
+            k += ((w0 == 0) != (wind == 0)) as usize;
         }
-        self.all_bounds = self.bidx.len() == self.slope.len();
+        self.nb = k;
+        self.all_bounds = k == n;
         self.bidx_valid = true;
     }
 }

@@ -5,6 +5,7 @@
 
 mod support;
 
+use scanray_trace::accel::bvh8::PACKET;
 use scanray_trace::accel::{Accel, AccelError, BuildOptions, Hit32, Ray32};
 use support::*;
 
@@ -64,7 +65,7 @@ fn check_mesh(pos: &[[f32; 3]], idx: &[[u32; 3]], rays: &[Ray32]) {
     );
     let s = accel.stats().unwrap();
     assert_eq!(s.triangles, idx.len());
-    assert!(s.packet_fill >= 1.0 && s.packet_fill <= 4.0);
+    assert!(s.packet_fill >= 1.0 && s.packet_fill <= f64::from(PACKET));
 }
 
 #[test]

@@ -19,7 +19,7 @@
 
 use super::build::{Box3, BuildNode};
 use super::simd::Lanes;
-use super::triangle::{RayPre, Tri4};
+use super::triangle::{RayPre, Tri4, TriPacket};
 use super::{Hit32, Ray32};
 
 /// `1 + 2·γ(3)` for f32 (Ize 2013; pbrt-v4 `Bounds3::IntersectP`).
@@ -183,13 +183,13 @@ impl WideNode for Node4 {
 /// and eight-wide BVHs (Wald et al. 2008; Embree): starting from a binary node's two
 /// children, the inner child of largest surface area is repeatedly replaced by its two
 /// children until there are `WIDTH` or only leaves remain; nodes go to `nodes` depth first,
-/// leaves become runs of [`Tri4`] packets in `tris` (`tri(k)` gives the k-th triangle of
-/// the leaf order and its id). Returns the root reference.
-pub fn collapse_greedy<Nd: WideNode>(
+/// leaves become runs of packets `P` in `tris` (`tri(k)` gives the k-th triangle of the
+/// leaf order and its id). Returns the root reference.
+pub fn collapse_greedy<Nd: WideNode, P: TriPacket>(
     node: &BuildNode,
     tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32),
     nodes: &mut Vec<Nd>,
-    tris: &mut Vec<Tri4>,
+    tris: &mut Vec<P>,
 ) -> u32 {
     match node {
         BuildNode::Leaf { start, count, .. } => {
@@ -197,8 +197,8 @@ pub fn collapse_greedy<Nd: WideNode>(
             let items: Vec<_> = (*start as usize..(*start + *count) as usize)
                 .map(tri)
                 .collect();
-            for chunk in items.chunks(4) {
-                tris.push(Tri4::pack(chunk));
+            for chunk in items.chunks(P::LANES) {
+                tris.push(P::pack(chunk));
             }
             leaf_ref(first, tris.len() - first)
         }

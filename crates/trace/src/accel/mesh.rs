@@ -2,8 +2,9 @@
 //!
 //! Build: primitive boxes (in parallel) → binned SAH binary tree ([`super::build`]) →
 //! collapse to the eight-wide BVH ([`super::bvh8`]), triangles copied into traversal-order
-//! [`super::triangle::Tri4`] packets. Queries use AVX2 node tests when the CPU has them
-//! (runtime-detected, [`super::simd::intersect8`]) and the scalar fallback otherwise. Queries: closest hit ([`Accel::intersect1`]) and
+//! [`super::triangle::Tri8`] packets. Queries use AVX2 node and packet tests when the CPU
+//! has them (runtime-detected, [`super::simd::intersect8`]) and the scalar fallback
+//! otherwise. Queries: closest hit ([`Accel::intersect1`]) and
 //! any hit ([`Accel::occluded1`]), and their batch forms over slices of rays, serial or on
 //! rayon's pool. Each ray is traced independently, so batch results are identical for
 //! every thread count.
@@ -11,8 +12,8 @@
 use super::binary::BinaryBvh;
 use super::build::{build, tree_stats, Box3, BuildParams, PrimRef, TreeStats};
 use super::bvh4::{leaf_range, LEAF};
-use super::bvh8::{Bvh8, STACK8 as STACK, WIDTH};
-use super::simd::{intersect8, intersect8_stream, occluded8, occluded8_stream, Scalar4, Scalar8};
+use super::bvh8::{Bvh8, CollapseParams, STACK8 as STACK, WIDTH};
+use super::simd::{intersect8, intersect8_stream, occluded8, occluded8_stream, Scalar8};
 use super::{Hit32, Ray32};
 use glam::Vec3A;
 use rayon::prelude::*;
@@ -79,6 +80,8 @@ pub struct BuildOptions {
     /// Collapse the binary tree greedily (open the largest child until eight, the first
     /// sessions' method) instead of by the SAH-optimal cut; for comparisons.
     pub greedy_collapse: bool,
+    /// The SAH-optimal collapse's cost model.
+    pub collapse: CollapseParams,
 }
 
 /// Build statistics.
@@ -186,7 +189,7 @@ impl Accel {
         let wide = if opts.greedy_collapse {
             Bvh8::collapse_greedy(root, &tri)
         } else {
-            Bvh8::collapse(root, &tri)
+            Bvh8::collapse_with(root, &opts.collapse, &tri)
         };
         let binary = opts
             .keep_binary
@@ -246,6 +249,11 @@ impl Accel {
         })
     }
 
+    /// The eight-wide BVH the queries traverse (for diagnostics and work counts).
+    pub fn wide(&self) -> &Bvh8 {
+        &self.wide
+    }
+
     /// Statistics, when built with [`BuildOptions::stats`].
     pub fn stats(&self) -> Option<&AccelStats> {
         self.stats.as_ref()
@@ -268,7 +276,7 @@ impl Accel {
     /// Closest hit of one ray through the scalar fallback of the same wide traversal.
     pub fn intersect1_scalar(&self, ray: &Ray32) -> Hit32 {
         self.wide
-            .intersect_with::<Scalar8, Scalar4>(ray, &mut Vec::with_capacity(STACK))
+            .intersect_with::<Scalar8>(ray, &mut Vec::with_capacity(STACK))
     }
 
     /// True when queries use the AVX2 node tests on this CPU (else the scalar fallback).
@@ -298,7 +306,7 @@ impl Accel {
     /// [`Accel::occluded1`] through the scalar fallback.
     pub fn occluded1_scalar(&self, ray: &Ray32) -> bool {
         self.wide
-            .occluded_with::<Scalar8, Scalar4>(ray, &mut Vec::with_capacity(STACK))
+            .occluded_with::<Scalar8>(ray, &mut Vec::with_capacity(STACK))
     }
 
     /// True when the rays of a group are coherent: every sampled direction (every 8th ray

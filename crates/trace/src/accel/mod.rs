@@ -3,7 +3,8 @@
 //! - [`build`]: binned SAH construction of a binary tree (parallel, deterministic).
 //! - [`binary`]: the flattened binary BVH, traversed nearer child first by direction sign.
 //! - [`bvh4`]: a four-wide BVH collapsed from it, with 4-lane SIMD node tests ([`simd`]).
-//! - [`bvh8`]: the eight-wide BVH the queries use, AVX2 node tests when available ([`simd`]).
+//! - [`bvh8`]: the eight-wide BVH the queries use, AVX2 node and triangle tests when
+//!   available ([`simd`]).
 //! - [`triangle`]: watertight ray/triangle intersection (Woop, Benthin, Wald 2013).
 //! - [`mesh`]: [`Accel`], the triangle-mesh query engine with the batch API.
 //! - [`shapes`]: a BVH over analytic [`crate::Shape`]s (planes kept aside), for scenes.

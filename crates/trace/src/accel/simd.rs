@@ -1,7 +1,8 @@
 //! Lane arithmetic behind two traits, with a fast backend and a scalar reference each:
 //! - [`Lanes`] (four f32 lanes, triangle packets): [`glam::Vec4`] (SSE2 on x86_64, NEON on
 //!   aarch64) and [`Scalar4`] (plain `[f32; 4]` loops);
-//! - [`Lanes8`] (eight f32 lanes, BVH8 node tests): a private AVX2 backend on x86_64 CPUs
+//! - [`Lanes8`] (eight f32 lanes, BVH8 node tests and [`super::triangle::Tri8`] leaves): a
+//!   private AVX2 backend on x86_64 CPUs
 //!   that have it (runtime-detected with `is_x86_feature_detected!`) and [`Scalar8`]
 //!   (plain `[f32; 8]` loops) everywhere else.
 //!
@@ -218,6 +219,15 @@ pub trait Lanes8: Copy {
     fn le(self, o: Self) -> u32;
     /// Bit `i` set when lane `i` has `self < o`.
     fn lt(self, o: Self) -> u32;
+    /// Lane-wise sum.
+    fn add(self, o: Self) -> Self;
+    /// Lane-wise quotient.
+    fn div(self, o: Self) -> Self;
+    /// Bit `i` set when lane `i` has `self == o`.
+    fn eq(self, o: Self) -> u32;
+    /// `self` with its sign bit flipped in the lanes where `s`'s sign bit is set (an exact
+    /// negation there, for every non-NaN value).
+    fn xor_sign(self, s: Self) -> Self;
 }
 
 /// The scalar reference backend for eight lanes.
@@ -272,6 +282,24 @@ impl Lanes8 for Scalar8 {
     fn lt(self, o: Self) -> u32 {
         (0..8).fold(0, |m, i| m | (u32::from(self.0[i] < o.0[i]) << i))
     }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        self.zip(o, |a, b| a + b)
+    }
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        self.zip(o, |a, b| a / b)
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> u32 {
+        (0..8).fold(0, |m, i| m | (u32::from(self.0[i] == o.0[i]) << i))
+    }
+    #[inline(always)]
+    fn xor_sign(self, s: Self) -> Self {
+        self.zip(s, |a, b| {
+            f32::from_bits(a.to_bits() ^ (b.to_bits() & 0x8000_0000))
+        })
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -279,7 +307,6 @@ mod avx {
     //! The AVX2 backend. Private: only reachable through the detected entry points below.
     use super::{Bvh8, Hit32, Lanes8, Ray32};
     use core::arch::x86_64::*;
-    use glam::Vec4;
 
     /// Eight lanes in a `__m256`. Its methods must only run on a CPU with AVX (they are
     /// only inlined into the `#[target_feature(enable = "avx2")]` functions of this module).
@@ -334,6 +361,26 @@ mod avx {
             // SAFETY: AVX available.
             unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, o.0)) as u32 }
         }
+        #[inline(always)]
+        fn add(self, o: Self) -> Self {
+            // SAFETY: AVX available.
+            Avx8(unsafe { _mm256_add_ps(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn div(self, o: Self) -> Self {
+            // SAFETY: AVX available.
+            Avx8(unsafe { _mm256_div_ps(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn eq(self, o: Self) -> u32 {
+            // SAFETY: AVX available.
+            unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_EQ_OQ>(self.0, o.0)) as u32 }
+        }
+        #[inline(always)]
+        fn xor_sign(self, s: Self) -> Self {
+            // SAFETY: AVX available.
+            Avx8(unsafe { _mm256_xor_ps(self.0, _mm256_and_ps(s.0, _mm256_set1_ps(-0.0))) })
+        }
     }
 
     /// The batch entry points, compiled once per instruction set: `$feat` is the
@@ -341,7 +388,7 @@ mod avx {
     macro_rules! entry_points {
         ($m:ident, $feat:literal) => {
             pub(super) mod $m {
-                use super::{Avx8, Bvh8, Hit32, Ray32, Vec4};
+                use super::{Avx8, Bvh8, Hit32, Ray32};
 
                 /// Closest hits, one ray at a time.
                 ///
@@ -355,7 +402,7 @@ mod avx {
                     stack: &mut Vec<(u32, f32)>,
                 ) {
                     for (r, o) in rays.iter().zip(out.iter_mut()) {
-                        *o = bvh.intersect_with::<Avx8, Vec4>(r, stack);
+                        *o = bvh.intersect_with::<Avx8>(r, stack);
                     }
                 }
 
@@ -369,7 +416,7 @@ mod avx {
                     rays: &[Ray32],
                     out: &mut [Hit32],
                 ) {
-                    bvh.intersect_stream::<Avx8, Vec4>(rays, out);
+                    bvh.intersect_stream::<Avx8>(rays, out);
                 }
 
                 /// Any-hit queries, one ray at a time.
@@ -384,7 +431,7 @@ mod avx {
                     stack: &mut Vec<u32>,
                 ) {
                     for (r, o) in rays.iter().zip(out.iter_mut()) {
-                        *o = bvh.occluded_with::<Avx8, Vec4>(r, stack);
+                        *o = bvh.occluded_with::<Avx8>(r, stack);
                     }
                 }
 
@@ -398,7 +445,7 @@ mod avx {
                     rays: &[Ray32],
                     out: &mut [bool],
                 ) {
-                    bvh.occluded_stream::<Avx8, Vec4>(rays, out);
+                    bvh.occluded_stream::<Avx8>(rays, out);
                 }
             }
         };
@@ -492,7 +539,7 @@ pub fn has_avx2() -> bool {
 }
 
 /// Closest hits of `rays` into `out` (same length), one ray at a time, with the fastest
-/// node backend the CPU supports ([`Isa::current`]) and [`Vec4`] triangle packets.
+/// node and triangle-packet backend the CPU supports ([`Isa::current`]).
 #[inline]
 pub fn intersect8(bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32], stack: &mut Vec<(u32, f32)>) {
     intersect8_isa(Isa::current(), bvh, rays, out, stack);
@@ -514,7 +561,7 @@ pub fn intersect8_isa(
         Isa::Avx2 => unsafe { avx::avx2::intersect(bvh, rays, out, stack) },
         _ => {
             for (r, o) in rays.iter().zip(out.iter_mut()) {
-                *o = bvh.intersect_with::<Scalar8, Vec4>(r, stack);
+                *o = bvh.intersect_with::<Scalar8>(r, stack);
             }
         }
     }
@@ -536,7 +583,7 @@ pub fn occluded8_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [bool], sta
         Isa::Avx2 => unsafe { avx::avx2::occluded(bvh, rays, out, stack) },
         _ => {
             for (r, o) in rays.iter().zip(out.iter_mut()) {
-                *o = bvh.occluded_with::<Scalar8, Vec4>(r, stack);
+                *o = bvh.occluded_with::<Scalar8>(r, stack);
             }
         }
     }
@@ -580,7 +627,7 @@ pub fn intersect8_stream_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [Hi
         Isa::Avx512 => unsafe { avx::avx512::intersect_stream(bvh, rays, out) },
         #[cfg(target_arch = "x86_64")]
         Isa::Avx2 => unsafe { avx::avx2::intersect_stream(bvh, rays, out) },
-        _ => bvh.intersect_stream::<Scalar8, Vec4>(rays, out),
+        _ => bvh.intersect_stream::<Scalar8>(rays, out),
     }
 }
 
@@ -598,7 +645,7 @@ pub fn occluded8_stream_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [boo
         Isa::Avx512 => unsafe { avx::avx512::occluded_stream(bvh, rays, out) },
         #[cfg(target_arch = "x86_64")]
         Isa::Avx2 => unsafe { avx::avx2::occluded_stream(bvh, rays, out) },
-        _ => bvh.occluded_stream::<Scalar8, Vec4>(rays, out),
+        _ => bvh.occluded_stream::<Scalar8>(rays, out),
     }
 }
 

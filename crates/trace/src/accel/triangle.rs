@@ -10,9 +10,10 @@
 //!
 //! The same arithmetic runs four triangles at a time in [`Tri4::intersect`] (generic over
 //! [`Lanes`]); lanes needing the f64 fallback go through the scalar [`intersect_triangle`].
-//! Barycentrics follow Embree: the hit is `(1−u−v)·a + u·b + v·c`.
+//! [`Tri8`] is the same test eight triangles at a time over [`Lanes8`] (AVX2), for the
+//! eight-wide BVH's leaves. Barycentrics follow Embree: the hit is `(1−u−v)·a + u·b + v·c`.
 
-use super::simd::Lanes;
+use super::simd::{Lanes, Lanes8};
 
 /// Per-ray constants of the watertight test.
 #[derive(Debug, Clone, Copy)]
@@ -248,6 +249,156 @@ impl Tri4 {
                         mask |= 1 << lane;
                         (ts[lane], us[lane], vs[lane]) = (h.t, h.u, h.v);
                     }
+                }
+            }
+        }
+        (mask, ts, us, vs)
+    }
+}
+
+/// A packet of triangles as the wide BVHs' leaves store them.
+pub trait TriPacket: Sized {
+    /// Triangles per packet.
+    const LANES: usize;
+    /// Packs `1..=LANES` triangles with their ids.
+    fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self;
+}
+
+impl TriPacket for Tri4 {
+    const LANES: usize = 4;
+    fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
+        Tri4::pack(tris)
+    }
+}
+
+/// Eight triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids: the
+/// eight-lane form of [`Tri4`] (320 bytes, ten 32-byte lines), with the same rule for unused
+/// lanes (they repeat lane 0, carry `prim = u32::MAX` and lose ties to lane 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(32))]
+pub struct Tri8 {
+    /// Vertex coordinates.
+    pub v: [[[f32; 8]; 3]; 3],
+    /// Primitive ids (`u32::MAX` in unused lanes).
+    pub prim: [u32; 8],
+}
+
+impl TriPacket for Tri8 {
+    const LANES: usize = 8;
+    fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
+        Tri8::pack(tris)
+    }
+}
+
+impl Tri8 {
+    /// Packs up to eight triangles.
+    pub fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
+        debug_assert!(!tris.is_empty() && tris.len() <= 8);
+        let mut t = Tri8 {
+            v: [[[0.0; 8]; 3]; 3],
+            prim: [u32::MAX; 8],
+        };
+        for lane in 0..8 {
+            let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
+            for (vi, p) in tri.iter().enumerate() {
+                for (axis, &c) in p.iter().enumerate() {
+                    t.v[vi][axis][lane] = c;
+                }
+            }
+            t.prim[lane] = prim;
+        }
+        t
+    }
+
+    /// Vertex `vi` of lane `lane`.
+    #[inline]
+    pub fn vertex(&self, lane: usize, vi: usize) -> [f32; 3] {
+        [
+            self.v[vi][0][lane],
+            self.v[vi][1][lane],
+            self.v[vi][2][lane],
+        ]
+    }
+
+    /// Bit mask of lanes hit with `t_min < t < t_max`, and the lanes' `t, u, v`: exactly
+    /// [`Tri4::intersect`]'s operations, eight lanes wide, so every lane's result is the
+    /// scalar kernel's [`intersect_triangle`] (tested).
+    #[inline(always)]
+    pub fn intersect<N: Lanes8>(
+        &self,
+        pre: &RayPre,
+        t_min: f32,
+        t_max: f32,
+    ) -> (u32, [f32; 8], [f32; 8], [f32; 8]) {
+        let [kx, ky, kz] = pre.k;
+        let (ox, oy, oz) = (
+            N::splat(pre.ok[0]),
+            N::splat(pre.ok[1]),
+            N::splat(pre.ok[2]),
+        );
+        let (sx, sy, sz) = (N::splat(pre.s[0]), N::splat(pre.s[1]), N::splat(pre.s[2]));
+        // (No closure: it would not inherit `#[inline(always)]` into the AVX2 callers.)
+        let za = N::load(&self.v[0][kz]).sub(oz);
+        let zb = N::load(&self.v[1][kz]).sub(oz);
+        let zc = N::load(&self.v[2][kz]).sub(oz);
+        let ax = N::load(&self.v[0][kx]).sub(ox).sub(sx.mul(za));
+        let ay = N::load(&self.v[0][ky]).sub(oy).sub(sy.mul(za));
+        let bx = N::load(&self.v[1][kx]).sub(ox).sub(sx.mul(zb));
+        let by = N::load(&self.v[1][ky]).sub(oy).sub(sy.mul(zb));
+        let cx = N::load(&self.v[2][kx]).sub(ox).sub(sx.mul(zc));
+        let cy = N::load(&self.v[2][ky]).sub(oy).sub(sy.mul(zc));
+        let u = cx.mul(by).sub(cy.mul(bx));
+        let v = ax.mul(cy).sub(ay.mul(cx));
+        let w = bx.mul(ay).sub(by.mul(ax));
+        let zero = N::splat(0.0);
+        let needs_f64 = u.eq(zero) | v.eq(zero) | w.eq(zero);
+        let neg = u.lt(zero) | v.lt(zero) | w.lt(zero);
+        let pos = zero.lt(u) | zero.lt(v) | zero.lt(w);
+        let det = u.add(v).add(w);
+        let tt = u
+            .mul(sz.mul(za))
+            .add(v.mul(sz.mul(zb)))
+            .add(w.mul(sz.mul(zc)));
+        // The division-free prefilter of `Tri4::intersect`, det's sign folded into tt by
+        // flipping sign bits (the same as negating where det < 0, except at det = −0, which
+        // is rejected anyway).
+        let (tt_s, det_s) = (tt.xor_sign(det), det.xor_sign(det));
+        let t_lo = N::splat(t_min - t_min.abs() * 1e-6);
+        let t_hi = N::splat(t_max + t_max.abs() * 1e-6);
+        let in_range = det_s.mul(t_lo).le(tt_s) & tt_s.le(det_s.mul(t_hi));
+        let mut mask = !(neg & pos) & !det.eq(zero) & in_range & !needs_f64 & 255;
+        let (mut ts, mut us, mut vs) = ([0f32; 8], [0f32; 8], [0f32; 8]);
+        if mask != 0 {
+            let (tt, det, v, w) = (tt.store(), det.store(), v.store(), w.store());
+            let mut m = mask;
+            while m != 0 {
+                let i = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let t = tt[i] / det[i];
+                // Division may round onto the bounds; keep the open interval exact.
+                if t > t_min && t < t_max {
+                    (ts[i], us[i], vs[i]) = (t, v[i] / det[i], w[i] / det[i]);
+                } else {
+                    mask &= !(1 << i);
+                }
+            }
+        }
+        if needs_f64 != 0 {
+            let mut m = needs_f64;
+            while m != 0 {
+                let lane = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let hit = intersect_triangle(
+                    pre,
+                    self.vertex(lane, 0),
+                    self.vertex(lane, 1),
+                    self.vertex(lane, 2),
+                    t_min,
+                    t_max,
+                );
+                if let Some(h) = hit {
+                    mask |= 1 << lane;
+                    (ts[lane], us[lane], vs[lane]) = (h.t, h.u, h.v);
                 }
             }
         }

@@ -20,6 +20,7 @@
 //! k× resolution, then reduce with a box filter (the mean of each k×k block) or a tent
 //! filter (separable, radius k high-resolution pixels), in premultiplied space.
 
+use crate::polygon::active_edges::RunSink;
 use crate::polygon::{Antialias, CoverageRasterizer, CoverageRun, FillRule, ScanlineFiller};
 use crate::{Point, RasterError, Rect, Span};
 use std::io::Write;
@@ -642,18 +643,15 @@ impl PolygonPainter {
                         fill_opaque(&mut self.color_row, src);
                         self.color_row_px = src;
                     }
-                    let color_row = &self.color_row;
                     // Opaque stores are idempotent, so the runs need not be merged where
                     // they touch: they come straight from the sweep's sorted crossings.
-                    self.spans.for_each_run(contours, rule, clip, |y, x0, x1| {
-                        let row = y as usize * stride;
-                        let span = &mut data[row + x0 as usize * 4..row + x1 as usize * 4];
-                        if span.len() >= ROW_COPY_MIN_PX * 4 {
-                            span.copy_from_slice(&color_row[..span.len()]);
-                        } else {
-                            fill_opaque(span, src);
-                        }
-                    })
+                    let store = OpaqueRunStore {
+                        data,
+                        stride,
+                        color_row: &self.color_row,
+                        src,
+                    };
+                    self.spans.for_each_run(contours, rule, clip, store)
                 } else {
                     self.spans.for_each_span(contours, rule, clip, |s| {
                         let row = s.y as usize * stride;
@@ -679,6 +677,28 @@ impl PolygonPainter {
                 self.supersample = crate::polygon::polygon_supersample(contours, rule, clip, n)?;
                 canvas.fill_coverage(clip, &self.supersample, color, space)
             }
+        }
+    }
+}
+
+/// The aliased painter's opaque store of a run: [`fill_opaque`], or for long runs a copy
+/// from the colour row. Its `run` is inlined into the sweep's run loop.
+struct OpaqueRunStore<'a> {
+    data: &'a mut [u8],
+    stride: usize,
+    color_row: &'a [u8],
+    src: [u8; 4],
+}
+
+impl RunSink for OpaqueRunStore<'_> {
+    #[inline(always)]
+    fn run(&mut self, y: i32, x0: i32, x1: i32) {
+        let row = y as usize * self.stride;
+        let span = &mut self.data[row + x0 as usize * 4..row + x1 as usize * 4];
+        if span.len() >= ROW_COPY_MIN_PX * 4 {
+            span.copy_from_slice(&self.color_row[..span.len()]);
+        } else {
+            fill_opaque(span, self.src);
         }
     }
 }

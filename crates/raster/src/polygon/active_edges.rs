@@ -669,7 +669,8 @@ impl ScanlineFiller {
         Ok(())
     }
 
-    /// Calls `emit(y, x0, x1)` with runs `[x0, x1)` of row `y` whose union is exactly the
+    /// Calls `sink.run(y, x0, x1)` (a closure `FnMut(y, x0, x1)` is a [`RunSink`]) with
+    /// runs `[x0, x1)` of row `y` whose union is exactly the
     /// inside pixels of [`ScanlineFiller::for_each_span`]: non-empty, inside `clip`,
     /// disjoint and sorted by y then x, but not necessarily maximal (two runs of a row may
     /// touch). For callers that only store pixels, where touching runs cost nothing extra
@@ -680,7 +681,7 @@ impl ScanlineFiller {
         contours: &[Vec<[f64; 2]>],
         rule: FillRule,
         clip: Rect,
-        mut emit: impl FnMut(i32, i32, i32),
+        mut sink: impl RunSink,
     ) -> Result<(), RasterError> {
         let Some((ry0, ry1)) = self.prepare(contours, clip)? else {
             return Ok(());
@@ -689,10 +690,10 @@ impl ScanlineFiller {
         let (table, placed, ael) = (&self.table, &mut self.placed, &mut self.ael);
         match rule {
             FillRule::NonZero => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-                ael.emit_runs::<false>(cx0, cx1, &mut |a, b| emit(y as i32, a as i32, b as i32))
+                ael.emit_runs::<false>(cx0, cx1, &mut |a, b| sink.run(y as i32, a as i32, b as i32))
             }),
             FillRule::EvenOdd => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-                ael.emit_runs::<true>(cx0, cx1, &mut |a, b| emit(y as i32, a as i32, b as i32))
+                ael.emit_runs::<true>(cx0, cx1, &mut |a, b| sink.run(y as i32, a as i32, b as i32))
             }),
         }
         Ok(())
@@ -863,6 +864,21 @@ impl ScanlineFiller {
         out: &mut Vec<Span>,
     ) -> Result<(), RasterError> {
         self.for_each_span(contours, rule, clip, |s| out.push(s))
+    }
+}
+
+/// A consumer of the runs of [`ScanlineFiller::for_each_run`]. Any `FnMut(y, x0, x1)` is
+/// one; a type of its own lets a pixel store mark its `run` `#[inline(always)]`, so that
+/// the store is compiled into the sweep's run loop instead of being called per run.
+pub trait RunSink {
+    /// Takes the run `[x0, x1)` of row `y`.
+    fn run(&mut self, y: i32, x0: i32, x1: i32);
+}
+
+impl<F: FnMut(i32, i32, i32)> RunSink for F {
+    #[inline(always)]
+    fn run(&mut self, y: i32, x0: i32, x1: i32) {
+        self(y, x0, x1)
     }
 }
 

@@ -83,15 +83,34 @@ pub fn snap_contours(
     }
     for (c, v) in contours.iter().zip(out.iter_mut()) {
         v.clear();
-        for p in c {
-            v.push(SnappedPoint {
-                x: snap(p[0])?,
-                y: snap(p[1])?,
-            });
+        // Fast path: when every coordinate times 256 is below 2^48 in magnitude (false for
+        // NaN and ∞), every `snap` succeeds and equals `round_half_away`, so the contour is
+        // snapped in one pass with no error checks. Otherwise each coordinate goes through
+        // `snap`, which reports the first bad one.
+        let fits = c.iter().fold(true, |ok, p| {
+            ok & ((p[0] * SUBPIXEL as f64).abs() < FAST_SNAP_LIMIT)
+                & ((p[1] * SUBPIXEL as f64).abs() < FAST_SNAP_LIMIT)
+        });
+        if fits {
+            v.extend(c.iter().map(|p| SnappedPoint {
+                x: round_half_away(p[0] * SUBPIXEL as f64),
+                y: round_half_away(p[1] * SUBPIXEL as f64),
+            }));
+        } else {
+            for p in c {
+                v.push(SnappedPoint {
+                    x: snap(p[0])?,
+                    y: snap(p[1])?,
+                });
+            }
         }
     }
     Ok(())
 }
+
+/// Below this magnitude (in 1/256 units), a coordinate rounds to at most [`MAX_SNAPPED`]
+/// and is finite: [`snap`] cannot fail.
+const FAST_SNAP_LIMIT: f64 = MAX_SNAPPED as f64;
 
 /// A non-horizontal edge, stored top (smaller y) to bottom, with the winding of its
 /// original direction: +1 when it went down (b.y > a.y), −1 when it went up.
@@ -311,6 +330,61 @@ mod tests {
         assert!(snap(lim + 0.4 / 256.0).is_ok());
         assert!(snap(lim + 0.5 / 256.0).is_err());
         assert!(snap(-1e18).is_err());
+    }
+
+    /// `snap_contours` (with its fast path for contours whose coordinates all lie well
+    /// inside the limit) equals `snap` of every coordinate, value for value, and fails with
+    /// the same error as the first bad coordinate: on random contours mixing ordinary
+    /// values, 1/256 ties, values at and just beyond ±2^40 px, NaN and ∞.
+    #[test]
+    fn snap_contours_equals_snap_of_every_coordinate() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(41);
+        let lim = MAX_SNAPPED as f64 / 256.0;
+        let mut out = Vec::new();
+        for case in 0..20_000 {
+            let nc = rng.gen_range(1..4);
+            let contours: Vec<Vec<[f64; 2]>> = (0..nc)
+                .map(|_| {
+                    (0..rng.gen_range(0..8))
+                        .map(|_| {
+                            let mut v = || match rng.gen_range(0..40) {
+                                0 => f64::NAN,
+                                1 => f64::INFINITY,
+                                2 => lim * if rng.gen() { 1.0 } else { -1.0 },
+                                3 => {
+                                    (lim + rng.gen_range(0.0..2.0) / 256.0)
+                                        * rng.gen_range(-1..=1) as f64
+                                }
+                                4 => (lim - rng.gen_range(0.0..2.0) / 256.0).next_down(),
+                                5..=10 => (rng.gen_range(-4000i64..4000) as f64 + 0.5) / 256.0,
+                                _ => rng.gen_range(-1e4..1e4),
+                            };
+                            [v(), v()]
+                        })
+                        .collect()
+                })
+                .collect();
+            let want: Result<Vec<Vec<SnappedPoint>>, RasterError> = contours
+                .iter()
+                .map(|c| {
+                    c.iter()
+                        .map(|p| {
+                            Ok(SnappedPoint {
+                                x: snap(p[0])?,
+                                y: snap(p[1])?,
+                            })
+                        })
+                        .collect()
+                })
+                .collect();
+            let got = snap_contours(&contours, &mut out).map(|_| out.clone());
+            match (got, want) {
+                (Ok(g), Ok(w)) => assert_eq!(g, w, "case {case}"),
+                (Err(g), Err(w)) => assert_eq!(g.to_string(), w.to_string(), "case {case}"),
+                (g, w) => panic!("case {case}: {g:?} vs {w:?}"),
+            }
+        }
     }
 
     #[test]

@@ -24,7 +24,7 @@
 
 use super::build::{Box3, BuildNode};
 use super::bvh4::{collapse_greedy, leaf_range, leaf_ref, TravRay, WideNode, SLAB_SCALE, STACK};
-use super::simd::{prefetch, Lanes8};
+use super::simd::{prefetch_lines, Lanes8};
 use super::triangle::{RayPre, Tri8};
 use super::{Hit32, Ray32};
 
@@ -148,6 +148,10 @@ fn fixed<T: Copy + Default>(stack: &mut Vec<T>) -> &mut [T] {
 
 /// Triangles per leaf packet.
 pub const PACKET: u32 = 8;
+/// Cache lines of a [`Tri8`] packet (and one more than a [`Node8`]'s four).
+const PREFETCH_LINES: usize = std::mem::size_of::<Tri8>() / 64;
+const _: () =
+    assert!(std::mem::size_of::<Tri8>().is_multiple_of(64) && std::mem::align_of::<Tri8>() == 64);
 
 /// The cost model of the SAH-optimal collapse ([`Bvh8::collapse_with`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -510,18 +514,17 @@ struct Flight {
 
 impl Bvh8 {
     /// Starts prefetching what visiting `r` will read: a node's four cache lines or a leaf's
-    /// packets.
+    /// first packet (five lines). The address is selected without a branch (a node or a leaf
+    /// comes next unpredictably on incoherent rays) and five lines are fetched either way.
     #[inline(always)]
     fn prefetch_ref(&self, r: u32) {
-        if r & LEAF == 0 {
-            prefetch(&self.nodes[r as usize], std::mem::size_of::<Node8>());
-        } else {
-            let range = leaf_range(r);
-            prefetch(
-                &self.tris[range.start],
-                range.len() * std::mem::size_of::<Tri8>(),
-            );
-        }
+        let node = self.nodes.as_ptr().wrapping_add(r as usize).cast::<u8>();
+        let leaf = self
+            .tris
+            .as_ptr()
+            .wrapping_add(leaf_range(r).start)
+            .cast::<u8>();
+        prefetch_lines(if r & LEAF == 0 { node } else { leaf }, PREFETCH_LINES);
     }
 
     /// One traversal step of `f` (a node or a leaf, then the next stack entry). Returns

@@ -589,25 +589,22 @@ pub fn occluded8_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [bool], sta
     }
 }
 
-/// Hints the CPU to start loading the cache lines of `x` (up to `bytes` bytes from its
-/// start) into L1; no effect on results, a no-op off x86_64.
+/// Hints the CPU to start loading `lines` cache lines from `p` into L1. Any address is
+/// allowed (a prefetch never faults and has no architectural effect); a no-op off x86_64.
 #[inline(always)]
-pub fn prefetch<T>(x: &T, bytes: usize) {
+pub fn prefetch_lines(p: *const u8, lines: usize) {
     #[cfg(target_arch = "x86_64")]
     {
         use core::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        let p = (x as *const T).cast::<i8>();
-        let mut off = 0;
-        while off < bytes {
+        for l in 0..lines {
             // SAFETY: a prefetch never faults and has no architectural effect; SSE (which
             // provides it) is part of the x86_64 baseline. `wrapping_add` never dereferences.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(off)) };
-            off += 64;
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(64 * l).cast::<i8>()) };
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        let _ = (x, bytes);
+        let _ = (p, lines);
     }
 }
 

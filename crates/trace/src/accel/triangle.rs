@@ -272,10 +272,10 @@ impl TriPacket for Tri4 {
 }
 
 /// Eight triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids: the
-/// eight-lane form of [`Tri4`] (320 bytes, ten 32-byte lines), with the same rule for unused
-/// lanes (they repeat lane 0, carry `prim = u32::MAX` and lose ties to lane 0).
+/// eight-lane form of [`Tri4`] (320 bytes, exactly five 64-byte cache lines), with the same
+/// rule for unused lanes (they repeat lane 0, carry `prim = u32::MAX` and lose ties to lane 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(32))]
+#[repr(C, align(64))]
 pub struct Tri8 {
     /// Vertex coordinates.
     pub v: [[[f32; 8]; 3]; 3],

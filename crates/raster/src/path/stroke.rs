@@ -163,12 +163,15 @@ impl Stroke {
                     contours.push(c);
                 }
             } else if l.closed {
+                // Each side gives about one point per vertex (more at round joins).
+                b.out.reserve(pts.len() + 4);
                 b.loop_side(&pts);
                 contours.push(b.take());
                 let rev: Vec<_> = pts.iter().rev().copied().collect();
                 b.loop_side(&rev);
                 contours.push(b.take());
             } else {
+                b.out.reserve(2 * pts.len() + 4);
                 b.side(&pts);
                 let rev: Vec<_> = pts.iter().rev().copied().collect();
                 b.side(&rev);

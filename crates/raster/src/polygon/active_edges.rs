@@ -524,7 +524,7 @@ impl ActiveEdgeList {
                 }
             }
         } else {
-            let q = &self.q;
+            let q: &[i64] = &self.q;
             let mut pairs = self.bidx[..self.nb].chunks_exact(2);
             for p in &mut pairs {
                 let (a, e) = (q[p[0] as usize].max(cx0), q[p[1] as usize].min(cx1));

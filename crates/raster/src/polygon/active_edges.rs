@@ -894,16 +894,18 @@ fn sweep(
     ry1: i64,
     mut row: impl FnMut(&mut ActiveEdgeList, i64),
 ) {
-    for y in ry0..ry1 {
-        let rel = (y - ry0) as usize;
-        let mut it = table.head[rel];
-        while it != NIL {
-            if !placed[it as usize] {
-                ael.queue(table.edges[it as usize]);
+    let heads = &table.head[..(ry1 - ry0) as usize];
+    for (y, &head) in (ry0..ry1).zip(heads) {
+        if head != NIL {
+            let mut it = head;
+            while it != NIL {
+                if !placed[it as usize] {
+                    ael.queue(table.edges[it as usize]);
+                }
+                it = table.next[it as usize];
             }
-            it = table.next[it as usize];
+            ael.merge_incoming();
         }
-        ael.merge_incoming();
         row(ael, y);
         if y + 1 < ry1 {
             ael.advance(y, &table.edges, placed);

@@ -238,6 +238,39 @@ impl ActiveEdgeList {
         }
     }
 
+    /// Inserts one edge into the sorted list (after the listed edges with the same `q`):
+    /// appended, then moved down past the edges with a greater `q`. Its `last` must fit
+    /// in `i32`.
+    #[inline(never)]
+    pub fn insert(&mut self, e: &ActiveEdge) {
+        self.bidx_valid = false;
+        self.insert_one(e);
+    }
+
+    #[inline(always)]
+    fn insert_one(&mut self, e: &ActiveEdge) {
+        let s = EdgeSlope::of(e);
+        self.q.push(e.q);
+        self.r.push(e.r);
+        self.slope.push(s);
+        let n = self.q.len();
+        let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
+        let mut j = n - 1;
+        while j > 0 && q[j - 1] > e.q {
+            q[j] = q[j - 1];
+            r[j] = r[j - 1];
+            slope[j] = slope[j - 1];
+            j -= 1;
+        }
+        q[j] = e.q;
+        r[j] = e.r;
+        slope[j] = s;
+        self.next_retire = self.next_retire.min(e.last);
+        if self.bounds.len() < n {
+            self.bounds.resize(n, 0);
+        }
+    }
+
     #[inline(never)]
     fn merge_queue(&mut self) {
         self.bidx_valid = false;
@@ -245,28 +278,11 @@ impl ActiveEdgeList {
             // Most buckets hold one or two edges (a local minimum of a contour): each is
             // appended and moved down past the listed edges with a greater `q` (equal ones
             // stay before it, and queued edges keep their order among themselves).
-            for e in self.incoming.drain(..) {
-                let s = EdgeSlope::of(&e);
-                self.q.push(e.q);
-                self.r.push(e.r);
-                self.slope.push(s);
-                let n = self.q.len();
-                let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
-                let mut j = n - 1;
-                while j > 0 && q[j - 1] > e.q {
-                    q[j] = q[j - 1];
-                    r[j] = r[j - 1];
-                    slope[j] = slope[j - 1];
-                    j -= 1;
-                }
-                q[j] = e.q;
-                r[j] = e.r;
-                slope[j] = s;
-                self.next_retire = self.next_retire.min(e.last);
+            for i in 0..self.incoming.len() {
+                let e = self.incoming[i];
+                self.insert_one(&e);
             }
-            if self.bounds.len() < self.q.len() {
-                self.bounds.resize(self.q.len(), 0);
-            }
+            self.incoming.clear();
             return;
         }
         // Buckets hold one or two edges at most vertices: an insertion sort skips the
@@ -773,23 +789,31 @@ impl ScanlineFiller {
                 let dy = e.bot.y - e.top.y;
                 let dx = e.bot.x - e.top.x;
                 let d = SUBPIXEL * dy;
-                let n = e.top.x as i128 * dy as i128
-                    + (first * SUBPIXEL - e.top.y) as i128 * dx as i128;
-                // i128 division is slow; most inputs fit i64.
-                let (q, r) = match i64::try_from(n) {
-                    Ok(n64) if n64 != i64::MIN => {
-                        let q = div_ceil(n64, d);
-                        (q as i128, q as i128 * d as i128 - n64 as i128)
-                    }
-                    _ => {
-                        let q = div_ceil_i128(n, d as i128);
-                        (q, q * d as i128 - n)
-                    }
+                let fy = first * SUBPIXEL - e.top.y;
+                let small = |v: i64| v.unsigned_abs() < 1 << 31;
+                let (q, r) = if small(e.top.x) & small(dx) & small(dy) & small(fy) {
+                    // Both products are below 2^62: N fits i64, and so does q·D − N.
+                    let n = e.top.x * dy + fy * dx;
+                    let q = div_ceil(n, d);
+                    (q, q * d - n)
+                } else {
+                    let n = e.top.x as i128 * dy as i128 + fy as i128 * dx as i128;
+                    // i128 division is slow; most inputs fit i64.
+                    let (q, r) = match i64::try_from(n) {
+                        Ok(n64) if n64 != i64::MIN => {
+                            let q = div_ceil(n64, d);
+                            (q as i128, q as i128 * d as i128 - n64 as i128)
+                        }
+                        _ => {
+                            let q = div_ceil_i128(n, d as i128);
+                            (q, q * d as i128 - n)
+                        }
+                    };
+                    (q as i64, r as i64)
                 };
-                let r = r as i64;
                 let inc = SUBPIXEL * dx;
                 ActiveEdge {
-                    q: q as i64,
+                    q,
                     r,
                     d,
                     qs: inc.div_euclid(d),
@@ -897,10 +921,20 @@ fn sweep(
     let heads = &table.head[..(ry1 - ry0) as usize];
     for (y, &head) in (ry0..ry1).zip(heads) {
         if head != NIL {
+            // The first few edges of a bucket go straight in (most buckets hold one or
+            // two: a local minimum of a contour); the rest of a big bucket is sorted and
+            // merged in O(n + k log k). Either way the list ends as the stable sort of
+            // the listed edges followed by the bucket's.
             let mut it = head;
+            let mut direct = 0;
             while it != NIL {
                 if !placed[it as usize] {
-                    ael.queue(table.edges[it as usize]);
+                    if direct < 4 {
+                        ael.insert(&table.edges[it as usize]);
+                        direct += 1;
+                    } else {
+                        ael.queue(table.edges[it as usize]);
+                    }
                 }
                 it = table.next[it as usize];
             }

@@ -37,11 +37,14 @@
 //! number of edges with `q <= x` is k exactly on `[q_{k−1}, q_k)`. So under EvenOdd the
 //! inside pixels are the union of the pairs `[q_{2j}, q_{2j+1})`; under NonZero they are the
 //! pairs of consecutive *boundaries*, the edges where the running winding turns zero or
-//! non-zero. Which edges are boundaries depends only on the order of the list, so their
-//! indices are kept until the list changes (on a simple polygon's rows every edge is one and
-//! the crossings are used directly). Empty pairs are skipped and pairs that touch are
-//! merged, so the emitted runs are maximal. An odd count (edges right of the clip were
-//! dropped) closes the last run at the clip's right side.
+//! non-zero. Which edges are boundaries depends only on the sequence of windings in list
+//! order, so their indices are kept until a merge, a sort that moves an edge, or an edge
+//! leaving without a successor changes it (a successor has the winding of the edge whose
+//! slot it takes); on a simple polygon's rows every edge is one and the crossings are used
+//! directly. Empty pairs are skipped and pairs that touch are merged, so the emitted spans
+//! are maximal. An odd count (edges right of the clip were dropped) closes the last run at
+//! the clip's right side. [`ScanlineFiller::for_each_run`] hands out the same pairs without
+//! merging those that touch (disjoint runs, for a caller that only stores pixels).
 //!
 //! Invariants: pixel `(x, y)` is inside iff the fill rule holds for the winding sum of the
 //! covering edges with `q <= x`, i.e. `x_e <= 256·x`; spans are maximal, sorted by x,
@@ -227,10 +230,11 @@ impl ActiveEdgeList {
         self.incoming.push(e);
     }
 
-    /// Merges the queued edges into the sorted list: the queue is sorted by `q` (stable)
-    /// and merged from the back, so a bucket of k edges into a list of n costs
-    /// O(n + k log k), not the O(n·k) of inserting one by one. Ties keep the listed edges
-    /// before the new ones.
+    /// Merges the queued edges into the sorted list: up to four are inserted one by one;
+    /// more are sorted by `q` (stable) and merged from the back, so a bucket of k edges
+    /// into a list of n costs O(n + k log k), not the O(n·k) of inserting one by one.
+    /// Either way the list ends as the stable sort of the listed edges followed by the
+    /// queued ones (ties keep the listed edges first and the queue's order).
     #[inline]
     pub fn merge_incoming(&mut self) {
         if !self.incoming.is_empty() {

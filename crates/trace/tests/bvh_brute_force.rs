@@ -5,7 +5,9 @@
 
 mod support;
 
+use rand::Rng;
 use scanray_trace::accel::bvh8::PACKET;
+use scanray_trace::accel::triangle::{intersect_triangle, RayPre};
 use scanray_trace::accel::{Accel, AccelError, BuildOptions, Hit32, Ray32};
 use support::*;
 
@@ -178,5 +180,121 @@ fn bad_input_is_an_error_or_a_miss_never_a_panic() {
         a.intersect1(&Ray32::new([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]))
             .prim,
         u32::MAX
+    );
+}
+
+/// A mesh and rays decoded from `accel_brute_force` fuzz bytes (the fuzz target's format:
+/// a 16-value grid, so collinear and coincident triangles are common; rays toward grid
+/// points).
+fn grid_case(data: &[u8]) -> (Vec<[f32; 3]>, Vec<[u32; 3]>, Vec<Ray32>) {
+    let coord = |b: u8| f32::from(b & 15) * 0.375 - 2.5;
+    let (&head, rest) = data.split_first().unwrap();
+    let nt = (usize::from(head) % 96 + 1).min(rest.len() / 9);
+    let (tri_bytes, ray_bytes) = rest.split_at(nt * 9);
+    let mut pos = Vec::new();
+    let mut idx = Vec::new();
+    for (t, c) in tri_bytes.chunks_exact(9).enumerate() {
+        for v in 0..3 {
+            pos.push([coord(c[3 * v]), coord(c[3 * v + 1]), coord(c[3 * v + 2])]);
+        }
+        let i = 3 * t as u32;
+        idx.push([i, i + 1, i + 2]);
+    }
+    let rays = ray_bytes
+        .chunks_exact(6)
+        .map(|c| {
+            let o = [coord(c[0]) * 1.7, coord(c[1]) * 1.7, coord(c[2]) * 1.7];
+            let mut d = [coord(c[3]) - o[0], coord(c[4]) - o[1], coord(c[5]) - o[2]];
+            if d == [0.0; 3] {
+                d = [0.0, 0.0, 1.0];
+            }
+            Ray32::new(o, d)
+        })
+        .collect();
+    (pos, idx, rays)
+}
+
+/// Both collapses against brute force on `t`, bit for bit.
+fn check_collapses(pos: &[[f32; 3]], idx: &[[u32; 3]], rays: &[Ray32]) {
+    let dp = Accel::build(pos, idx).unwrap();
+    let greedy = Accel::build_with(
+        pos,
+        idx,
+        BuildOptions {
+            greedy_collapse: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    for ray in rays {
+        let want = brute(pos, idx, ray).t.to_bits();
+        assert_eq!(dp.intersect1(ray).t.to_bits(), want, "{ray:?}");
+        assert_eq!(greedy.intersect1(ray).t.to_bits(), want, "greedy {ray:?}");
+    }
+}
+
+#[test]
+fn degenerate_triangles_hit_inside_their_boxes() {
+    // The regression input the fuzz target found (two collinear "triangles" in one line,
+    // and a ray whose watertight-test t on them fell before their boxes, so the greedy
+    // tree culled the closer one), then seeded grid meshes of the same kind.
+    let (pos, idx, rays) = grid_case(include_bytes!("data/fuzz-degenerate-segments.bin"));
+    check_collapses(&pos, &idx, &rays);
+    let mut r = rng(41);
+    let mut degenerate_hits = 0;
+    for _ in 0..150 {
+        let mut bytes: Vec<u8> = (0..1 + 9 * 96 + 6 * 32).map(|_| r.gen()).collect();
+        bytes[0] = 95; // 96 triangles
+        for t in 0..96 {
+            let c = &mut bytes[1 + 9 * t..1 + 9 * t + 9];
+            match r.gen_range(0..3) {
+                // An axis-parallel segment (all three share two coordinates), as found.
+                0 => {
+                    let ax = r.gen_range(0..3);
+                    for v in 1..3 {
+                        for k in (0..3).filter(|&k| k != ax) {
+                            c[3 * v + k] = c[k];
+                        }
+                    }
+                }
+                // Two coincident vertices.
+                1 => c.copy_within(0..3, 6),
+                _ => {}
+            }
+        }
+        for k in 0..32 {
+            if r.gen_bool(0.7) {
+                // Aim at a vertex.
+                let (t, v) = (r.gen_range(0..96), r.gen_range(0..3));
+                let at = 1 + 9 * t + 3 * v;
+                let vb = [bytes[at], bytes[at + 1], bytes[at + 2]];
+                let ray = 1 + 9 * 96 + 6 * k;
+                bytes[ray + 3..ray + 6].copy_from_slice(&vb);
+            }
+        }
+        let (pos, idx, rays) = grid_case(&bytes);
+        check_collapses(&pos, &idx, &rays);
+        // The invariant itself: every hit lies at or after its triangle's box entry.
+        for ray in &rays {
+            let pre = RayPre::new(ray.origin, ray.dir);
+            for tri in &idx {
+                let [a, b, c] = tri.map(|k| pos[k as usize]);
+                if let Some(h) = intersect_triangle(&pre, a, b, c, ray.t_min, ray.t_max) {
+                    assert!(h.t >= pre.box_entry(a, b, c), "{ray:?} {a:?} {b:?} {c:?}");
+                    let e1 = [0, 1, 2].map(|k| f64::from(b[k]) - f64::from(a[k]));
+                    let e2 = [0, 1, 2].map(|k| f64::from(c[k]) - f64::from(a[k]));
+                    let n = [
+                        e1[1] * e2[2] - e1[2] * e2[1],
+                        e1[2] * e2[0] - e1[0] * e2[2],
+                        e1[0] * e2[1] - e1[1] * e2[0],
+                    ];
+                    degenerate_hits += usize::from(n == [0.0; 3]);
+                }
+            }
+        }
+    }
+    assert!(
+        degenerate_hits > 0,
+        "no hit on a degenerate triangle: a weak test"
     );
 }

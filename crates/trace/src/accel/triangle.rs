@@ -26,14 +26,22 @@ pub struct RayPre {
     pub k: [usize; 3],
     /// Shear `(dir[kx]/dir[kz], dir[ky]/dir[kz], 1/dir[kz])`.
     pub s: [f32; 3],
+    /// `1/dir`, clamped to ±`f32::MAX` exactly as the BVH's slab test clamps it
+    /// ([`super::bvh4::TravRay`]), for [`RayPre::box_entry`].
+    pub idir: [f32; 3],
 }
 
 impl RayPre {
     /// Precomputes for a ray with a finite, non-zero direction.
     #[inline(always)]
     pub fn new(org: [f32; 3], dir: [f32; 3]) -> Self {
-        // Component by component (no array maps): keeps the per-ray setup in registers.
         let [dx, dy, dz] = dir;
+        // The slab test's clamp (`TravRay::new`), for `box_entry`.
+        let idir = (glam::Vec3A::ONE / glam::Vec3A::new(dx, dy, dz))
+            .max(glam::Vec3A::splat(-f32::MAX))
+            .min(glam::Vec3A::splat(f32::MAX))
+            .to_array();
+        // Component by component (no array maps): keeps the per-ray setup in registers.
         let (ax, ay, az) = (dx.abs(), dy.abs(), dz.abs());
         let kz = if ax >= ay && ax >= az {
             0
@@ -53,6 +61,46 @@ impl RayPre {
             ok: [org[kx], org[ky], org[kz]],
             k: [kx, ky, kz],
             s: [dir[kx] / dkz, dir[ky] / dkz, 1.0 / dkz],
+            idir,
+        }
+    }
+
+    /// The ray's entry distance into the bounding box of `a, b, c`, computed with exactly
+    /// the f32 operations of the BVH's slab test (`(plane − o)·(1/d)`, largest over the
+    /// axes), so it is never below the entry distance of any BVH box holding the triangle.
+    #[inline(always)]
+    pub fn box_entry(&self, a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> f32 {
+        let mut tn = f32::NEG_INFINITY;
+        for axis in 0..3 {
+            let id = self.idir[axis];
+            let (lo, hi) = (
+                a[axis].min(b[axis]).min(c[axis]),
+                a[axis].max(b[axis]).max(c[axis]),
+            );
+            let d = (if id < 0.0 { hi } else { lo } - self.org[axis]) * id;
+            tn = if d > tn { d } else { tn };
+        }
+        tn
+    }
+
+    /// The hit distance `t` of the watertight test, raised to the triangle's box entry when
+    /// it lies before it. For a well-shaped triangle `t` is the distance of a point on the
+    /// triangle, inside its box, so this changes nothing (beyond rounding); for a
+    /// degenerate or sliver triangle the barycentric weights are dominated by rounding and
+    /// `t` (a weighted mean of the vertices' depths along the ray's dominant axis) can lie
+    /// before the box, where a BVH would cull it once a farther hit is known. Raising it
+    /// keeps every hit inside the boxes that hold its triangle, so the BVH finds exactly
+    /// what the brute-force loop over the same kernel finds; hit or miss is unchanged
+    /// (watertightness is the edge test's), only `t` may rise and then fail `t < t_max`.
+    /// Callers check `t_min < t < t_max` on the kernel's `t` first, then `t < t_max` on
+    /// the raised one.
+    #[inline(always)]
+    pub fn hit_t(&self, t: f32, a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> f32 {
+        let e = self.box_entry(a, b, c);
+        if t < e {
+            e
+        } else {
+            t
         }
     }
 
@@ -119,6 +167,11 @@ pub fn intersect_triangle(
     let tt = u * (sz * pa[2]) + v * (sz * pb[2]) + w * (sz * pc[2]);
     let t = tt / det;
     if !(t > t_min && t < t_max) {
+        return None;
+    }
+    // (No NaN here: t passed the test above, and box entries are never NaN.)
+    let t = pre.hit_t(t, a, b, c);
+    if t >= t_max {
         return None;
     }
     Some(TriHit {
@@ -226,8 +279,14 @@ impl Tri4 {
                 let i = m.trailing_zeros() as usize;
                 m &= m - 1;
                 let t = tt[i] / det[i];
-                // Division may round onto the bounds; keep the open interval exact.
-                if t > t_min && t < t_max {
+                // Division may round onto the bounds; keep the open interval exact (on the
+                // kernel's own t, then on the raised one, as `intersect_triangle` does).
+                let t = if t > t_min && t < t_max {
+                    pre.hit_t(t, self.vertex(i, 0), self.vertex(i, 1), self.vertex(i, 2))
+                } else {
+                    t_max
+                };
+                if t < t_max {
                     (ts[i], us[i], vs[i]) = (t, v[i] / det[i], w[i] / det[i]);
                 } else {
                     mask &= !(1 << i);
@@ -375,8 +434,14 @@ impl Tri8 {
                 let i = m.trailing_zeros() as usize;
                 m &= m - 1;
                 let t = tt[i] / det[i];
-                // Division may round onto the bounds; keep the open interval exact.
-                if t > t_min && t < t_max {
+                // Division may round onto the bounds; keep the open interval exact (on the
+                // kernel's own t, then on the raised one, as `intersect_triangle` does).
+                let t = if t > t_min && t < t_max {
+                    pre.hit_t(t, self.vertex(i, 0), self.vertex(i, 1), self.vertex(i, 2))
+                } else {
+                    t_max
+                };
+                if t < t_max {
                     (ts[i], us[i], vs[i]) = (t, v[i] / det[i], w[i] / det[i]);
                 } else {
                     mask &= !(1 << i);

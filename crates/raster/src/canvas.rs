@@ -47,7 +47,7 @@ pub enum DownsampleFilter {
     Tent,
 }
 
-/// The IEC 61966-2-1 sRGB decoding curve (code value in [0,1] → linear light).
+/// The IEC 61966-2-1 sRGB decoding curve (code value in \[0,1\] → linear light).
 pub fn srgb_to_linear(c: f64) -> f64 {
     if c <= 0.04045 {
         c / 12.92
@@ -56,7 +56,7 @@ pub fn srgb_to_linear(c: f64) -> f64 {
     }
 }
 
-/// The IEC 61966-2-1 sRGB encoding curve (linear light in [0,1] → code value).
+/// The IEC 61966-2-1 sRGB encoding curve (linear light in \[0,1\] → code value).
 pub fn linear_to_srgb(l: f64) -> f64 {
     if l <= 0.0031308 {
         l * 12.92
@@ -94,7 +94,7 @@ pub fn decode_srgb8(c: u8) -> f32 {
     tables().decode[c as usize]
 }
 
-/// The 8-bit sRGB code value of linear light `l` (clamped to [0,1]), by an interpolated
+/// The 8-bit sRGB code value of linear light `l` (clamped to \[0,1\]), by an interpolated
 /// table, rounded to nearest.
 #[inline]
 pub fn encode_srgb8(l: f32) -> u8 {
@@ -285,7 +285,7 @@ impl Canvas {
         }
     }
 
-    /// Blends `color` at `p` with fractional coverage `cov` (clamped to [0,1]) in `space`.
+    /// Blends `color` at `p` with fractional coverage `cov` (clamped to \[0,1\]) in `space`.
     #[inline]
     pub fn blend_coverage(&mut self, p: Point, color: Rgba8, cov: f32, space: BlendSpace) {
         if let Some(i) = self.index(p.x, p.y) {

@@ -12,7 +12,7 @@
 //! - [`geom`]: [`Point`] and [`Rect`].
 //! - [`canvas`]: the RGBA8 premultiplied canvas, source-over blending, PNG and PPM output.
 //! - [`error`]: [`RasterError`], returned for non-finite or out-of-range input.
-//! - [`line`]: the midpoint line ([`line_points`], [`line_points_clipped`]): one pixel per
+//! - [`line`](mod@line): the midpoint line ([`line_points`], [`line_points_clipped`]): one pixel per
 //!   major-axis step at the nearest minor coordinate, ties to the smaller coordinate, points in
 //!   order from `p0` to `p1`, any `i32` endpoints, O(1) clipping.
 //! - [`circle`]: the midpoint circle ([`circle_points`], [`circle_points_clipped`]), every

@@ -3,7 +3,7 @@
 //!
 //! Defaults follow the scene-file contract: samples 1, max_depth 5; materials ambient 0.1,
 //! diffuse 0.6, specular 0, shininess 40, reflect 0, transmit 0, ior 1 (POV-Ray's finish
-//! defaults); background black; ambient light [1,1,1].
+//! defaults); background black; ambient light \[1,1,1\].
 
 use crate::Shape;
 use glam::DVec3;

@@ -1,7 +1,7 @@
 //! Adaptive flattening of Bézier curves by uniform subdivision, with a provable error bound.
 //!
 //! # The bound (the "second-difference" or Wang's formula)
-//! Let `B(t)`, t ∈ [0,1], be a curve and `L` the polyline through `B(k/n)`, k = 0..n. On each
+//! Let `B(t)`, t ∈ \[0,1\], be a curve and `L` the polyline through `B(k/n)`, k = 0..n. On each
 //! piece [t_k, t_k + h], h = 1/n, the error of linear interpolation has the integral form
 //! `B(t) − L(t) = −∫ G(t,s) B''(s) ds` with a Green's kernel `G ≥ 0` whose integral is
 //! `(t − t_k)(t_k + h − t)/2 ≤ h²/8`. Hence, for vector-valued curves as well as scalar ones,

@@ -5,7 +5,7 @@
 //! # Coordinates
 //! Path coordinates are `f64` in scanray's pixel-centre convention: the integer point (x,y) is
 //! the *centre* of pixel (x,y), which covers [x−½, x+½] × [y−½, y+½]. (SVG puts pixel (0,0) on
-//! [0,1]²; `scanray-svg` subtracts ½ at its boundary.)
+//! \[0,1\]²; `scanray-svg` subtracts ½ at its boundary.)
 //!
 //! # Pipeline
 //! A path is turned into pixels in three steps, each a pure function of its input:

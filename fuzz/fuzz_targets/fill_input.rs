@@ -15,13 +15,22 @@ pub fn decode(data: &[u8]) -> Option<Input> {
     if data.len() < 5 {
         return None;
     }
-    let rule = if data[0] & 1 == 0 { FillRule::NonZero } else { FillRule::EvenOdd };
+    let rule = if data[0] & 1 == 0 {
+        FillRule::NonZero
+    } else {
+        FillRule::EvenOdd
+    };
     let x0 = data[1] as i8 as i32;
     let y0 = data[2] as i8 as i32;
     let clip = if data[0] & 2 != 0 {
         Rect::new(i32::MIN, y0, i32::MAX, y0 + (data[4] % 48) as i32)
     } else {
-        Rect::new(x0, y0, x0 + (data[3] % 64) as i32, y0 + (data[4] % 48) as i32)
+        Rect::new(
+            x0,
+            y0,
+            x0 + (data[3] % 64) as i32,
+            y0 + (data[4] % 48) as i32,
+        )
     };
     let mut contours: Vec<Vec<[f64; 2]>> = vec![Vec::new()];
     let mut rest = &data[5..];
@@ -59,5 +68,9 @@ pub fn decode(data: &[u8]) -> Option<Input> {
         contours.last_mut().unwrap().push(p);
         rest = t;
     }
-    Some(Input { contours, rule, clip })
+    Some(Input {
+        contours,
+        rule,
+        clip,
+    })
 }

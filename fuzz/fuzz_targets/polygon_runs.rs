@@ -13,7 +13,9 @@ use scanray_raster::{polygon_spans, Span};
 mod fill_input;
 
 fuzz_target!(|data: &[u8]| {
-    let Some(inp) = fill_input::decode(data) else { return };
+    let Some(inp) = fill_input::decode(data) else {
+        return;
+    };
     let mut runs: Vec<Span> = Vec::new();
     let got = ScanlineFiller::new().for_each_run(&inp.contours, inp.rule, inp.clip, |y, x0, x1| {
         runs.push(Span { y, x0, x1 })

@@ -10,8 +10,14 @@ use scanray_raster::{polygon_spans, RasterError};
 mod fill_input;
 
 fuzz_target!(|data: &[u8]| {
-    let Some(inp) = fill_input::decode(data) else { return };
-    let bad = inp.contours.iter().flatten().any(|p| !p[0].is_finite() || !p[1].is_finite());
+    let Some(inp) = fill_input::decode(data) else {
+        return;
+    };
+    let bad = inp
+        .contours
+        .iter()
+        .flatten()
+        .any(|p| !p[0].is_finite() || !p[1].is_finite());
     match polygon_spans(&inp.contours, inp.rule, inp.clip) {
         Ok(spans) => {
             assert!(!bad);

@@ -70,17 +70,20 @@ impl RayPre {
     /// axes), so it is never below the entry distance of any BVH box holding the triangle.
     #[inline(always)]
     pub fn box_entry(&self, a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> f32 {
-        let mut tn = f32::NEG_INFINITY;
-        for axis in 0..3 {
+        // min/max as SSE and the lane backends compute them (`a < b ? a : b`), so the
+        // packet kernels' lane-wise form below is bit-identical.
+        let mn = |x: f32, y: f32| if x < y { x } else { y };
+        let mx = |x: f32, y: f32| if x > y { x } else { y };
+        let d = |axis: usize| {
             let id = self.idir[axis];
-            let (lo, hi) = (
-                a[axis].min(b[axis]).min(c[axis]),
-                a[axis].max(b[axis]).max(c[axis]),
-            );
-            let d = (if id < 0.0 { hi } else { lo } - self.org[axis]) * id;
-            tn = if d > tn { d } else { tn };
-        }
-        tn
+            let near = if id < 0.0 {
+                mx(mx(a[axis], b[axis]), c[axis])
+            } else {
+                mn(mn(a[axis], b[axis]), c[axis])
+            };
+            (near - self.org[axis]) * id
+        };
+        mx(d(2), mx(d(1), d(0)))
     }
 
     /// The hit distance `t` of the watertight test, raised to the triangle's box entry when
@@ -273,6 +276,22 @@ impl Tri4 {
         let mut mask = !(neg & pos) & !det.eq(zero) & in_range & !needs_f64 & 15;
         let (mut ts, mut us, mut vs) = ([0f32; 4], [0f32; 4], [0f32; 4]);
         if mask != 0 {
+            // `RayPre::box_entry` of every lane at once.
+            let d = |axis: usize| {
+                let (a, b, c) = (
+                    L::load(&self.v[0][axis]),
+                    L::load(&self.v[1][axis]),
+                    L::load(&self.v[2][axis]),
+                );
+                let near = if pre.idir[axis] < 0.0 {
+                    a.max(b).max(c)
+                } else {
+                    a.min(b).min(c)
+                };
+                near.sub(L::splat(pre.org[axis]))
+                    .mul(L::splat(pre.idir[axis]))
+            };
+            let e = d(2).max(d(1).max(d(0))).store();
             let (tt, det, v, w) = (tt.store(), det.store(), v.store(), w.store());
             let mut m = mask;
             while m != 0 {
@@ -282,7 +301,11 @@ impl Tri4 {
                 // Division may round onto the bounds; keep the open interval exact (on the
                 // kernel's own t, then on the raised one, as `intersect_triangle` does).
                 let t = if t > t_min && t < t_max {
-                    pre.hit_t(t, self.vertex(i, 0), self.vertex(i, 1), self.vertex(i, 2))
+                    if t < e[i] {
+                        e[i]
+                    } else {
+                        t
+                    }
                 } else {
                     t_max
                 };
@@ -428,6 +451,24 @@ impl Tri8 {
         let mut mask = !(neg & pos) & !det.eq(zero) & in_range & !needs_f64 & 255;
         let (mut ts, mut us, mut vs) = ([0f32; 8], [0f32; 8], [0f32; 8]);
         if mask != 0 {
+            // `RayPre::box_entry` of every lane at once (no closure: it would not inherit
+            // `#[inline(always)]` into the AVX2 callers).
+            let mut e = N::splat(f32::NEG_INFINITY);
+            for axis in 0..3 {
+                let id = pre.idir[axis];
+                let (a, b, c) = (
+                    N::load(&self.v[0][axis]),
+                    N::load(&self.v[1][axis]),
+                    N::load(&self.v[2][axis]),
+                );
+                let p = if id < 0.0 {
+                    a.max(b).max(c)
+                } else {
+                    a.min(b).min(c)
+                };
+                e = p.sub(N::splat(pre.org[axis])).mul(N::splat(id)).max(e);
+            }
+            let e = e.store();
             let (tt, det, v, w) = (tt.store(), det.store(), v.store(), w.store());
             let mut m = mask;
             while m != 0 {
@@ -437,7 +478,11 @@ impl Tri8 {
                 // Division may round onto the bounds; keep the open interval exact (on the
                 // kernel's own t, then on the raised one, as `intersect_triangle` does).
                 let t = if t > t_min && t < t_max {
-                    pre.hit_t(t, self.vertex(i, 0), self.vertex(i, 1), self.vertex(i, 2))
+                    if t < e[i] {
+                        e[i]
+                    } else {
+                        t
+                    }
                 } else {
                     t_max
                 };

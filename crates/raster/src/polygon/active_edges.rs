@@ -342,7 +342,8 @@ impl ActiveEdgeList {
 
     /// Insertion sort by `q` (stable): linear when the list is nearly sorted, as it is
     /// between neighbouring scanlines, where each swap is one crossing of two edges. The
-    /// cached NonZero boundaries stay valid when nothing moved.
+    /// cached NonZero boundaries stay valid when the sequence of windings in list order did
+    /// not change (nothing moved, or edges only passed edges of their own winding).
     #[inline(never)]
     pub fn sort(&mut self) {
         let n = self.q.len();
@@ -351,11 +352,13 @@ impl ActiveEdgeList {
             if q[i - 1] <= q[i] {
                 continue;
             }
-            // The order changed, and with it (possibly) the NonZero boundaries.
-            self.bidx_valid = false;
+            // The order changed, and with it the NonZero boundaries if the winding
+            // sequence did: only when the moved edge passes one of the other winding.
             let (cq, cr, cs) = (q[i], r[i], slope[i]);
             let mut j = i;
+            let mut mixed = false;
             while j > 0 && q[j - 1] > cq {
+                mixed |= slope[j - 1].winding != cs.winding;
                 q[j] = q[j - 1];
                 r[j] = r[j - 1];
                 slope[j] = slope[j - 1];
@@ -364,6 +367,9 @@ impl ActiveEdgeList {
             q[j] = cq;
             r[j] = cr;
             slope[j] = cs;
+            if mixed {
+                self.bidx_valid = false;
+            }
         }
     }
 

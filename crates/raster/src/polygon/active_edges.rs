@@ -441,18 +441,18 @@ impl ActiveEdgeList {
     fn advance_retiring(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
         let n = self.q.len();
         let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
-        // Step every edge (a retiring one's state is overwritten or dropped below), then
-        // give each retiring edge's slot to its successor, in place; only edges without one
-        // (at a local maximum of their contour) leave the list, by compaction.
-        for i in 0..n {
-            let s = &slope[i];
-            (q[i], r[i]) = dda_step(q[i], r[i], s.d, s.qs, s.rs);
-        }
+        // One pass: step each edge that stays, give each retiring edge's slot to its
+        // successor, in place, and note whether the result is out of order; only edges
+        // without a successor (at a local maximum of their contour) leave the list, by
+        // compaction below.
         let mut next = i64::MAX;
         let mut dropped = false;
+        let mut prev = i64::MIN;
+        let mut disorder = false;
         for i in 0..n {
             let s = slope[i];
             if s.last as i64 > y {
+                (q[i], r[i]) = dda_step(q[i], r[i], s.d, s.qs, s.rs);
                 next = next.min(s.last as i64);
             } else if s.succ != NIL {
                 let e = table[s.succ as usize];
@@ -464,7 +464,10 @@ impl ActiveEdgeList {
                 next = next.min(e.last);
             } else {
                 dropped = true;
+                continue;
             }
+            disorder |= q[i] < prev;
+            prev = q[i];
         }
         // A successor has the winding of the edge it replaces (the edge table links only
         // those), so the NonZero boundaries change only when an edge leaves (or, below,
@@ -486,8 +489,10 @@ impl ActiveEdgeList {
             self.slope.truncate(k);
         }
         self.next_retire = next;
-        // Linear when nothing moved out of order.
-        self.sort();
+        // Compaction keeps the order of the edges that stay.
+        if disorder {
+            self.sort();
+        }
     }
 
     /// Emits the maximal inside runs of the current (sorted) list on row `y`, clipped to

@@ -298,8 +298,8 @@ pub struct Bvh8 {
 }
 
 impl Bvh8 {
-    /// Collapses `root` by the SAH-optimal cut ([`Plan`]); `tri(k)` gives the k-th
-    /// triangle of the leaf order and its id.
+    /// Collapses `root` by the SAH-optimal cut (dynamic programming over the binary
+    /// tree); `tri(k)` gives the k-th triangle of the leaf order and its id.
     pub fn collapse(root: &BuildNode, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> Self {
         Self::collapse_with(root, &CollapseParams::default(), tri)
     }

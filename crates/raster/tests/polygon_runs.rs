@@ -154,3 +154,50 @@ fn stars_runs_match_oracle() {
         }
     }
 }
+
+/// Vertices on the clip's left and right sides, and 1/256 px inside or beyond them: the
+/// run stream skips its clipping exactly when every vertex lies in the clip's columns
+/// (crossings then lie in `[x0, x1]`); beyond the right side by one grid unit, or a whole
+/// pixel left of the left side, must take the clipped path.
+#[test]
+fn vertices_on_and_beyond_the_clip_sides_match_oracle() {
+    let mut rng = Pcg64::seed_from_u64(37);
+    let mut filler = ScanlineFiller::new();
+    let clip = Rect::new(3, 2, 29, 30);
+    let u = 1.0 / 256.0;
+    let (l, r) = (clip.x0 as f64, clip.x1 as f64);
+    let xs = [
+        l,
+        r,
+        l + u,
+        r - u,
+        l - u,
+        r + u,
+        r - 0.5,
+        l + 0.5,
+        r + 0.5 * u,
+        l - 0.5 * u,
+        l - 1.0,
+        l - 1.0 + u,
+    ];
+    for case in 0..3000 {
+        let n = rng.gen_range(3..=9);
+        // Mostly inside-or-on, so that the unclipped path is taken often; now and then one
+        // vertex just beyond a side.
+        let beyond = case % 3 == 0;
+        let c: Vec<[f64; 2]> = (0..n)
+            .map(|_| {
+                let x = match rng.gen_range(0..3) {
+                    0 => xs[rng.gen_range(0..if beyond { xs.len() } else { 4 })],
+                    1 => xs[rng.gen_range(0..2)],
+                    _ => coord(&mut rng, l, r),
+                };
+                [x, coord(&mut rng, 0.0, 32.0)]
+            })
+            .collect();
+        let contours = vec![c];
+        for rule in [FillRule::EvenOdd, FillRule::NonZero] {
+            check(&mut filler, &contours, rule, clip);
+        }
+    }
+}

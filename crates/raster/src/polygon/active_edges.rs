@@ -531,19 +531,29 @@ impl ActiveEdgeList {
     /// the runs between consecutive crossings (EvenOdd) or boundaries (NonZero) without
     /// merging those that touch: `emit(x0, x1)` with `x0 < x1`, disjoint and sorted.
     #[inline(always)]
-    pub fn emit_runs<const EVEN_ODD: bool>(
+    pub fn emit_runs<const EVEN_ODD: bool, const CLAMP: bool>(
         &mut self,
         cx0: i64,
         cx1: i64,
         emit: &mut impl FnMut(i64, i64),
     ) {
+        // Without `CLAMP` the caller guarantees every crossing lies in `[cx0, cx1]`, so
+        // the pairs need no clipping (an odd last crossing is clipped either way).
+        let clip = |a: i64, e: i64| {
+            if CLAMP {
+                (a.max(cx0), e.min(cx1))
+            } else {
+                debug_assert!(cx0 <= a && a <= cx1 && cx0 <= e && e <= cx1);
+                (a, e)
+            }
+        };
         if !EVEN_ODD && !self.bidx_valid {
             self.find_boundaries();
         }
         if EVEN_ODD || self.all_bounds {
             let mut pairs = self.q.chunks_exact(2);
             for p in &mut pairs {
-                let (a, e) = (p[0].max(cx0), p[1].min(cx1));
+                let (a, e) = clip(p[0], p[1]);
                 if a < e {
                     emit(a, e);
                 }
@@ -558,7 +568,7 @@ impl ActiveEdgeList {
             let q: &[i64] = &self.q;
             let mut pairs = self.bidx[..self.nb].chunks_exact(2);
             for p in &mut pairs {
-                let (a, e) = (q[p[0] as usize].max(cx0), q[p[1] as usize].min(cx1));
+                let (a, e) = clip(q[p[0] as usize], q[p[1] as usize]);
                 if a < e {
                     emit(a, e);
                 }
@@ -639,6 +649,9 @@ pub struct ScanlineFiller {
     placed: Vec<bool>,
     /// The spans of the current row.
     row: Vec<Span>,
+    /// Every vertex of the last prepared polygon lies in the clip's columns (grid x in
+    /// `[256·cx0, 256·cx1]`), so every crossing `q` is in `[cx0, cx1]`.
+    inside_x: bool,
 }
 
 impl ScanlineFiller {
@@ -719,12 +732,22 @@ impl ScanlineFiller {
         };
         let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
         let (table, placed, ael) = (&self.table, &mut self.placed, &mut self.ael);
-        match rule {
-            FillRule::NonZero => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-                ael.emit_runs::<false>(cx0, cx1, &mut |a, b| sink.run(y as i32, a as i32, b as i32))
+        let mut run = |a: i64, b: i64, y: i64| sink.run(y as i32, a as i32, b as i32);
+        // When every vertex lies in the clip's columns (grid x in `[256·cx0, 256·cx1]`),
+        // every crossing does, and so does its first pixel centre at or right of it:
+        // `cx0 <= q <= cx1`, and the runs need no clipping.
+        match (rule, self.inside_x) {
+            (FillRule::NonZero, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+                ael.emit_runs::<false, true>(cx0, cx1, &mut |a, b| run(a, b, y))
             }),
-            FillRule::EvenOdd => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-                ael.emit_runs::<true>(cx0, cx1, &mut |a, b| sink.run(y as i32, a as i32, b as i32))
+            (FillRule::NonZero, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+                ael.emit_runs::<false, false>(cx0, cx1, &mut |a, b| run(a, b, y))
+            }),
+            (FillRule::EvenOdd, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+                ael.emit_runs::<true, true>(cx0, cx1, &mut |a, b| run(a, b, y))
+            }),
+            (FillRule::EvenOdd, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+                ael.emit_runs::<true, false>(cx0, cx1, &mut |a, b| run(a, b, y))
             }),
         }
         Ok(())
@@ -752,11 +775,14 @@ impl ScanlineFiller {
         // (`Edge::first_row` of the one, `Edge::last_row` of the other), so the vertices
         // give the extent without forming the edges; flat contours cover nothing.
         let (mut ry0, mut ry1) = (i64::MAX, i64::MIN);
+        let (mut xmin, mut xmax) = (i64::MAX, i64::MIN);
         for c in self.snapped.iter().filter(|c| c.len() >= 3) {
             let (mut ymin, mut ymax) = (i64::MAX, i64::MIN);
             for p in c {
                 ymin = ymin.min(p.y);
                 ymax = ymax.max(p.y);
+                xmin = xmin.min(p.x);
+                xmax = xmax.max(p.x);
             }
             let f = div_ceil(ymin, SUBPIXEL).max(cy0);
             let l = div_ceil(ymax, SUBPIXEL).min(cy1);
@@ -768,6 +794,9 @@ impl ScanlineFiller {
         if ry0 >= ry1 {
             return Ok(None);
         }
+        // (Exact on the right, where `q <= cx1` iff `x_e <= 256·cx1`; conservative on the
+        // left, where `q >= cx0` already iff `x_e > 256·(cx0 − 1)`.)
+        self.inside_x = xmin >= cx0 * SUBPIXEL && xmax <= cx1 * SUBPIXEL;
         self.table.reset(ry0, (ry1 - ry0) as usize);
         // Grid x of the last pixel centre inside the clip and of the first.
         let right_limit = (cx1 - 1) * SUBPIXEL;

@@ -163,15 +163,18 @@ impl Stroke {
                     contours.push(c);
                 }
             } else if l.closed {
-                // Each side gives about one point per vertex (more at round joins).
-                b.out.reserve(pts.len() + 4);
+                // A miter or bevel join gives at most three points per vertex and side
+                // (the offset point, then a pivot and the next offset, or a miter point and
+                // the next offset); round joins give more and grow the buffer.
+                b.out.reserve(3 * pts.len() + 4);
                 b.loop_side(&pts);
                 contours.push(b.take());
                 let rev: Vec<_> = pts.iter().rev().copied().collect();
                 b.loop_side(&rev);
                 contours.push(b.take());
             } else {
-                b.out.reserve(2 * pts.len() + 4);
+                // Both sides and both caps (see above).
+                b.out.reserve(6 * pts.len() + 8);
                 b.side(&pts);
                 let rev: Vec<_> = pts.iter().rev().copied().collect();
                 b.side(&rev);

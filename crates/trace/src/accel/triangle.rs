@@ -184,6 +184,30 @@ pub fn intersect_triangle(
     })
 }
 
+/// Up to `N` triangles in SoA layout (`v[vertex][axis][lane]`) and their ids; unused lanes
+/// repeat triangle 0 with id `u32::MAX` (the packets' rule for unused lanes).
+fn pack_lanes<const N: usize>(tris: &[([[f32; 3]; 3], u32)]) -> ([[[f32; N]; 3]; 3], [u32; N]) {
+    debug_assert!(!tris.is_empty() && tris.len() <= N);
+    let mut v = [[[0.0; N]; 3]; 3];
+    let mut ids = [u32::MAX; N];
+    for lane in 0..N {
+        let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
+        for (vi, p) in tri.iter().enumerate() {
+            for (axis, &c) in p.iter().enumerate() {
+                v[vi][axis][lane] = c;
+            }
+        }
+        ids[lane] = prim;
+    }
+    (v, ids)
+}
+
+/// Vertex `vi` of lane `lane` of an SoA packet.
+#[inline]
+fn lane_vertex<const N: usize>(v: &[[[f32; N]; 3]; 3], lane: usize, vi: usize) -> [f32; 3] {
+    [v[vi][0][lane], v[vi][1][lane], v[vi][2][lane]]
+}
+
 /// Four triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids.
 /// Unused lanes repeat lane 0 and carry `prim = u32::MAX`: they compute exactly lane 0's
 /// result, and lane 0 wins ties (lanes are scanned in order with a strict `<`), so they never
@@ -200,31 +224,14 @@ pub struct Tri4 {
 impl Tri4 {
     /// Packs up to four triangles.
     pub fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
-        debug_assert!(!tris.is_empty() && tris.len() <= 4);
-        let mut t = Tri4 {
-            v: [[[0.0; 4]; 3]; 3],
-            prim: [u32::MAX; 4],
-        };
-        for lane in 0..4 {
-            let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
-            for (vi, p) in tri.iter().enumerate() {
-                for (axis, &c) in p.iter().enumerate() {
-                    t.v[vi][axis][lane] = c;
-                }
-            }
-            t.prim[lane] = prim;
-        }
-        t
+        let (v, prim) = pack_lanes(tris);
+        Tri4 { v, prim }
     }
 
     /// Vertex `vi` of lane `lane`.
     #[inline]
     pub fn vertex(&self, lane: usize, vi: usize) -> [f32; 3] {
-        [
-            self.v[vi][0][lane],
-            self.v[vi][1][lane],
-            self.v[vi][2][lane],
-        ]
+        lane_vertex(&self.v, lane, vi)
     }
 
     /// Bit mask of lanes hit with `t_min < t < t_max`, and the lanes' `t, u, v`.
@@ -375,31 +382,14 @@ impl TriPacket for Tri8 {
 impl Tri8 {
     /// Packs up to eight triangles.
     pub fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
-        debug_assert!(!tris.is_empty() && tris.len() <= 8);
-        let mut t = Tri8 {
-            v: [[[0.0; 8]; 3]; 3],
-            prim: [u32::MAX; 8],
-        };
-        for lane in 0..8 {
-            let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
-            for (vi, p) in tri.iter().enumerate() {
-                for (axis, &c) in p.iter().enumerate() {
-                    t.v[vi][axis][lane] = c;
-                }
-            }
-            t.prim[lane] = prim;
-        }
-        t
+        let (v, prim) = pack_lanes(tris);
+        Tri8 { v, prim }
     }
 
     /// Vertex `vi` of lane `lane`.
     #[inline]
     pub fn vertex(&self, lane: usize, vi: usize) -> [f32; 3] {
-        [
-            self.v[vi][0][lane],
-            self.v[vi][1][lane],
-            self.v[vi][2][lane],
-        ]
+        lane_vertex(&self.v, lane, vi)
     }
 
     /// Bit mask of lanes hit with `t_min < t < t_max`, and the lanes' `t, u, v`: exactly

@@ -8,7 +8,7 @@
 
 mod fill_oracle;
 
-use fill_oracle::oracle_mask;
+use fill_oracle::{assert_mask_matches_oracle, cutting_clips, random_contours, tie_coord};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use scanray_raster::polygon::ScanlineFiller;
@@ -42,17 +42,7 @@ fn check(filler: &mut ScanlineFiller, contours: &[Vec<[f64; 2]>], rule: FillRule
             mask[(s.y - clip.y0) as usize * w + (x - clip.x0) as usize] = true;
         }
     }
-    let want = oracle_mask(contours, rule, clip);
-    if mask != want {
-        let i = mask.iter().zip(&want).position(|(a, b)| a != b).unwrap();
-        panic!(
-            "{rule:?} mismatch at pixel ({}, {}): got {} want {}; contours {contours:?}",
-            clip.x0 + (i % w) as i32,
-            clip.y0 + (i / w) as i32,
-            mask[i],
-            want[i]
-        );
-    }
+    assert_mask_matches_oracle(&mask, contours, rule, clip);
     // Merging touching runs gives the maximal spans.
     let mut merged: Vec<Span> = Vec::new();
     for s in runs {
@@ -64,42 +54,14 @@ fn check(filler: &mut ScanlineFiller, contours: &[Vec<[f64; 2]>], rule: FillRule
     assert_eq!(merged, polygon_spans(contours, rule, clip).unwrap());
 }
 
-/// A coordinate on a coarse grid (many equal crossings and shared rows), on a 1/256 tie,
-/// or anywhere.
-fn coord(rng: &mut Pcg64, lo: f64, hi: f64) -> f64 {
-    match rng.gen_range(0..4) {
-        0 => (rng.gen_range(lo..hi) * 2.0).round() / 2.0,
-        1 => (rng.gen_range(lo..hi) * 256.0).round() / 256.0 + 0.5 / 256.0,
-        _ => rng.gen_range(lo..hi),
-    }
-}
-
 #[test]
 fn random_polygons_runs_match_oracle() {
     let mut rng = Pcg64::seed_from_u64(23);
     // One filler for every case: reuse across polygons, rules and clips must not leak state.
     let mut filler = ScanlineFiller::new();
     for _ in 0..80 {
-        let nc = rng.gen_range(1..=3);
-        let contours: Vec<Vec<[f64; 2]>> = (0..nc)
-            .map(|_| {
-                let n = rng.gen_range(3..=40);
-                (0..n)
-                    .map(|_| [coord(&mut rng, -20.0, 100.0), coord(&mut rng, -10.0, 90.0)])
-                    .collect()
-            })
-            .collect();
-        let clips = [
-            Rect::new(-24, -12, 104, 92),
-            Rect::new(10, 5, 60, 70),
-            Rect::new(
-                rng.gen_range(-5..40),
-                rng.gen_range(-5..40),
-                rng.gen_range(41..90),
-                rng.gen_range(41..90),
-            ),
-        ];
-        for clip in clips {
+        let contours = random_contours(&mut rng, 3..=40);
+        for clip in cutting_clips(&mut rng) {
             for rule in [FillRule::EvenOdd, FillRule::NonZero] {
                 check(&mut filler, &contours, rule, clip);
             }
@@ -116,7 +78,12 @@ fn tiny_polygons_runs_match_oracle() {
     for _ in 0..2000 {
         let n = rng.gen_range(3..=12);
         let c: Vec<[f64; 2]> = (0..n)
-            .map(|_| [coord(&mut rng, -1.0, 9.0), coord(&mut rng, -1.0, 9.0)])
+            .map(|_| {
+                [
+                    tie_coord(&mut rng, -1.0, 9.0),
+                    tie_coord(&mut rng, -1.0, 9.0),
+                ]
+            })
             .collect();
         let contours = vec![c];
         for rule in [FillRule::EvenOdd, FillRule::NonZero] {
@@ -190,9 +157,9 @@ fn vertices_on_and_beyond_the_clip_sides_match_oracle() {
                 let x = match rng.gen_range(0..3) {
                     0 => xs[rng.gen_range(0..if beyond { xs.len() } else { 4 })],
                     1 => xs[rng.gen_range(0..2)],
-                    _ => coord(&mut rng, l, r),
+                    _ => tie_coord(&mut rng, l, r),
                 };
-                [x, coord(&mut rng, 0.0, 32.0)]
+                [x, tie_coord(&mut rng, 0.0, 32.0)]
             })
             .collect();
         let contours = vec![c];

@@ -6,8 +6,8 @@
 
 mod fill_oracle;
 
-use fill_oracle::assert_spans_match_oracle;
-use rand::{Rng, SeedableRng};
+use fill_oracle::{assert_spans_match_oracle, cutting_clips, random_contours};
+use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use scanray_raster::{polygon_spans, FillRule, Rect, Span};
 
@@ -26,45 +26,17 @@ fn check(contours: &[Vec<[f64; 2]>], rule: FillRule, clip: Rect) {
     assert_spans_match_oracle(&spans, contours, rule, clip);
 }
 
-/// A coordinate on a coarse grid (many equal crossings and shared rows) or anywhere.
-fn coord(rng: &mut Pcg64, lo: f64, hi: f64) -> f64 {
-    match rng.gen_range(0..4) {
-        0 => (rng.gen_range(lo..hi) * 2.0).round() / 2.0,
-        1 => (rng.gen_range(lo..hi) * 256.0).round() / 256.0 + 0.5 / 256.0,
-        _ => rng.gen_range(lo..hi),
-    }
-}
-
 #[test]
 fn random_many_edge_polygons_match_oracle() {
     let mut rng = Pcg64::seed_from_u64(11);
-    for case in 0..60 {
-        let nc = rng.gen_range(1..=3);
-        let contours: Vec<Vec<[f64; 2]>> = (0..nc)
-            .map(|_| {
-                let n = rng.gen_range(10..=48);
-                (0..n)
-                    .map(|_| [coord(&mut rng, -20.0, 100.0), coord(&mut rng, -10.0, 90.0)])
-                    .collect()
-            })
-            .collect();
+    for _ in 0..60 {
+        let contours = random_contours(&mut rng, 10..=48);
         // The whole polygon, and clips that cut it on every side.
-        let clips = [
-            Rect::new(-24, -12, 104, 92),
-            Rect::new(10, 5, 60, 70),
-            Rect::new(
-                rng.gen_range(-5..40),
-                rng.gen_range(-5..40),
-                rng.gen_range(41..90),
-                rng.gen_range(41..90),
-            ),
-        ];
-        for clip in clips {
+        for clip in cutting_clips(&mut rng) {
             for rule in [FillRule::EvenOdd, FillRule::NonZero] {
                 check(&contours, rule, clip);
             }
         }
-        let _ = case;
     }
 }
 

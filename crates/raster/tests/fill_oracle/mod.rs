@@ -3,7 +3,50 @@
 //! and by slab integration. Shared by `polygon_*.rs` and `coverage_*.rs`.
 #![allow(dead_code)]
 
+use rand::Rng;
+use rand_pcg::Pcg64;
 use scanray_raster::{FillRule, Rect};
+
+/// A coordinate on a coarse grid (many equal crossings and shared rows), on a 1/256 tie, or
+/// anywhere in `[lo, hi)`.
+pub fn tie_coord(rng: &mut Pcg64, lo: f64, hi: f64) -> f64 {
+    match rng.gen_range(0..4) {
+        0 => (rng.gen_range(lo..hi) * 2.0).round() / 2.0,
+        1 => (rng.gen_range(lo..hi) * 256.0).round() / 256.0 + 0.5 / 256.0,
+        _ => rng.gen_range(lo..hi),
+    }
+}
+
+/// One to three random contours of `edges` vertices each, in [−20, 100) × [−10, 90), with
+/// ties ([`tie_coord`]).
+pub fn random_contours(
+    rng: &mut Pcg64,
+    edges: std::ops::RangeInclusive<usize>,
+) -> Vec<Vec<[f64; 2]>> {
+    let nc = rng.gen_range(1..=3);
+    (0..nc)
+        .map(|_| {
+            let n = rng.gen_range(edges.clone());
+            (0..n)
+                .map(|_| [tie_coord(rng, -20.0, 100.0), tie_coord(rng, -10.0, 90.0)])
+                .collect()
+        })
+        .collect()
+}
+
+/// Clips for [`random_contours`]: the whole polygon, and clips that cut it on every side.
+pub fn cutting_clips(rng: &mut Pcg64) -> [Rect; 3] {
+    [
+        Rect::new(-24, -12, 104, 92),
+        Rect::new(10, 5, 60, 70),
+        Rect::new(
+            rng.gen_range(-5..40),
+            rng.gen_range(-5..40),
+            rng.gen_range(41..90),
+            rng.gen_range(41..90),
+        ),
+    ]
+}
 
 /// round(v·256), ties away from zero.
 pub fn snap(v: f64) -> i64 {
@@ -102,7 +145,18 @@ pub fn assert_spans_match_oracle(
     rule: FillRule,
     clip: Rect,
 ) {
-    let got = spans_mask(spans, clip);
+    assert_mask_matches_oracle(&spans_mask(spans, clip), contours, rule, clip);
+}
+
+/// Panics, naming the first differing pixel, unless the mask `got` over `clip` is exactly the
+/// oracle's inside pixels of `contours` under `rule`.
+#[track_caller]
+pub fn assert_mask_matches_oracle(
+    got: &[bool],
+    contours: &[Vec<[f64; 2]>],
+    rule: FillRule,
+    clip: Rect,
+) {
     let want = oracle_mask(contours, rule, clip);
     if got != want {
         let w = clip.width() as usize;

@@ -16,15 +16,42 @@
 //! a step is `q += qs; r −= rs; if r < 0 { r += D; q += 1 }` — the integer DDA of
 //! Bresenham-style edge walkers, with no accumulated rounding (done without a branch: the
 //! sign of `r` is the carry). The initial `N` is formed in `i128` (products of 2^49-unit
-//! coordinates); afterwards all state fits in `i64`.
+//! coordinates) when it does not fit `i64`; the table's edges hold the state in `i64`.
 //!
-//! Layout (structure of arrays). The list keeps the moving state `q` and `r` in two dense
-//! arrays and the per-edge constants ([`EdgeSlope`]: `D`, `qs`, `rs`, last row, winding) in
-//! a third, all in the same order (sorted by `q`). The walk over a row reads only `q` (and,
-//! for NonZero, the windings); the DDA step is one branch-free pass over the arrays that also
-//! notes whether any two edges changed order; the list is re-sorted (insertion sort, linear
-//! for the few swaps that crossings cause) only then or when a bucket was merged in, and
-//! rewritten only on the rows where some edge retires (the list tracks the next such row).
+//! Lane width ([`Lane`]). The list keeps the DDA state in `i32` lanes when the polygon is
+//! small enough, in `i64` lanes otherwise; both are the same generic code. `i32` is exact
+//! when every snapped vertex has `|x| < 2^30` grid units (4 194 304 px) and the vertices'
+//! y extent is below `2^23` units (32 768 px), because then, for every edge:
+//! - `D = 256·dy <= 2^31 − 256`, and `r`, `rs ∈ [0, D)`, `r − rs ∈ (−D, D)` and
+//!   `r − rs + D < D` fit;
+//! - `|dx| <= 2^31 − 2`, so `qs = ⌊dx/dy⌋` fits;
+//! - every crossing column lies between `⌈x/256⌉` of the edge's endpoints, so
+//!   `|q| <= 2^22 + 1`, and the step's `q + qs` (the next crossing or one less, for an
+//!   edge stepped to a row it covers) fits. On a retiring row the edges that retire are
+//!   stepped too, one row past their last, and the result is discarded: that crossing
+//!   lies less than a row beyond the edge's end, so `|q| < 2^22 + 1 + (2^31 − 2)·255/256`
+//!   and it fits as well.
+//!
+//! Both bounds are tight for some edge: a y extent of `2^23` units allows `D = 2^31`; two
+//! vertices at `x = ∓2^30` with `dy = 1` give `qs = 2^31`. Larger polygons (the ±1e9 px
+//! input the crate accepts) take the `i64` lanes, where every value fits with room.
+//!
+//! Layout (structure of arrays). The list keeps the crossings `q` in one dense lane array
+//! (sorted), the rest of the DDA state (`r`, `D`, `qs`, `rs`) in groups of four edges, lane
+//! by lane (edge `i` in lane `i % 4` of group `i / 4`), and the rest of each edge
+//! ([`EdgeMeta`]: last row, winding, successor) in a third array, all in list order. The
+//! lanes after the last edge, up to the end of its group, are padding: `q` = the lane's
+//! maximum and everything else 0, fixed points of the step that sort after every edge. So
+//! the DDA step is one branch-free pass over whole groups, which the compiler turns into
+//! 4-wide (`i32`) vector arithmetic even on baseline x86-64 (SSE2; no `unsafe`: the groups
+//! are plain arrays), with the order check (is any edge now left of its predecessor?) in the
+//! same pass. The walk over a row reads only `q` (and, for NonZero, the windings); the list
+//! is re-sorted (insertion sort, linear for the few swaps that crossings cause) only when
+//! the step found an edge out of order or a bucket was merged in, and rewritten only on the
+//! rows where some edge retires (the list tracks the next such row). On those rows every
+//! edge is stepped by the same vector pass (a retiring edge's step is discarded),
+//! retiring slots take their successors, and a branch-free pass over the neighbouring
+//! pairs decides whether to re-sort.
 //!
 //! Successors. At a vertex that is not a local extremum in y, one edge of the contour ends
 //! on row R−1 and the next one starts on row R (R = ⌈y/256⌉, horizontal edges between them
@@ -48,7 +75,11 @@
 //!
 //! Invariants: pixel `(x, y)` is inside iff the fill rule holds for the winding sum of the
 //! covering edges with `q <= x`, i.e. `x_e <= 256·x`; spans are maximal, sorted by x,
-//! clipped to the clip rect; no state exceeds `i64`.
+//! clipped to the clip rect; no state exceeds its lane (checked by the bounds above, and
+//! by `debug_assert`s where the table's `i64` state is narrowed).
+
+use std::fmt::Debug;
+use std::ops::{Add, BitAnd, Shr, Sub};
 
 use super::edge_table::{div_ceil, div_ceil_i128, Edge, EdgeTable, SnappedPoint, NIL, SUBPIXEL};
 use super::FillRule;
@@ -87,24 +118,180 @@ impl ActiveEdge {
     }
 }
 
+/// The integer type of the active list's DDA state: `i32` for polygons within the bounds
+/// of the module documentation, `i64` for the rest.
+pub trait Lane:
+    Copy
+    + Ord
+    + Default
+    + Debug
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + BitAnd<Output = Self>
+    + Shr<u32, Output = Self>
+{
+    /// The lane's bit count minus one: `v >> SIGN` is all ones for negative `v`, else 0.
+    const SIGN: u32;
+    /// The largest value: the `q` of a padding lane.
+    const MAX: Self;
+    /// The smallest value.
+    const MIN: Self;
+    /// Zero.
+    const ZERO: Self;
+    /// `v` in this lane type; `v` must fit (checked by a debug assertion).
+    fn of(v: i64) -> Self;
+    /// The value as `i64`.
+    fn wide(self) -> i64;
+}
+
+impl Lane for i32 {
+    const SIGN: u32 = 31;
+    const MAX: Self = i32::MAX;
+    const MIN: Self = i32::MIN;
+    const ZERO: Self = 0;
+    #[inline(always)]
+    fn of(v: i64) -> Self {
+        debug_assert!(i32::try_from(v).is_ok(), "{v} does not fit an i32 lane");
+        v as i32
+    }
+    #[inline(always)]
+    fn wide(self) -> i64 {
+        self as i64
+    }
+}
+
+impl Lane for i64 {
+    const SIGN: u32 = 63;
+    const MAX: Self = i64::MAX;
+    const MIN: Self = i64::MIN;
+    const ZERO: Self = 0;
+    #[inline(always)]
+    fn of(v: i64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn wide(self) -> i64 {
+        self
+    }
+}
+
 /// One DDA step without a branch: `q += qs; r −= rs; if r < 0 { r += d; q += 1 }`.
 #[inline(always)]
-fn dda_step(q: i64, r: i64, d: i64, qs: i64, rs: i64) -> (i64, i64) {
+fn dda_step<L: Lane>(q: L, r: L, d: L, qs: L, rs: L) -> (L, L) {
     let r = r - rs;
     // All ones when r < 0 (the carry), else zero.
-    let carry = r >> 63;
+    let carry = r >> L::SIGN;
     (q + qs - carry, r + (d & carry))
 }
 
-/// The constant part of an active edge: its DDA increments, last row and winding.
+/// Edges per [`Group`].
+const GROUP: usize = 4;
+
+/// The DDA constants and remainders of [`GROUP`] consecutive edges of the list, lane by
+/// lane (a structure of arrays per group, next to the dense `q` array): one group's step is
+/// a few vector instructions.
+#[derive(Debug, Clone, Copy)]
+struct Group<L: Lane> {
+    /// DDA remainders; padding 0.
+    r: [L; GROUP],
+    /// Denominators `D`; padding 0.
+    d: [L; GROUP],
+    /// Whole-pixel steps; padding 0.
+    qs: [L; GROUP],
+    /// Remainder steps; padding 0.
+    rs: [L; GROUP],
+}
+
+impl<L: Lane> Group<L> {
+    /// A group of padding lanes (with `q` = [`Lane::MAX`]: fixed points of the step that
+    /// sort after every edge).
+    const PAD: Self = Self {
+        r: [L::ZERO; GROUP],
+        d: [L::ZERO; GROUP],
+        qs: [L::ZERO; GROUP],
+        rs: [L::ZERO; GROUP],
+    };
+}
+
+/// Steps every lane of `q` and `groups` (`q.len() == GROUP · groups.len()`) by
+/// [`dda_step`] and returns whether any `q` is now less than the one before it. Not
+/// inlined: as separate arguments the two slices are known not to overlap, so the groups
+/// become vector arithmetic with no run-time alias checks.
+#[inline(never)]
+fn step_groups<L: Lane>(q: &mut [L], groups: &mut [Group<L>]) -> bool {
+    let mut prev = L::MIN;
+    let mut disorder = [false; GROUP];
+    for (q, g) in q.chunks_exact_mut(GROUP).zip(groups) {
+        let mut nq = [L::ZERO; GROUP];
+        for k in 0..GROUP {
+            let (a, b) = dda_step(q[k], g.r[k], g.d[k], g.qs[k], g.rs[k]);
+            nq[k] = a;
+            g.r[k] = b;
+        }
+        // Each lane against the one before it (the first against the last of the
+        // previous group).
+        let before = [prev, nq[0], nq[1], nq[2]];
+        for k in 0..GROUP {
+            disorder[k] |= nq[k] < before[k];
+        }
+        q.copy_from_slice(&nq);
+        prev = nq[GROUP - 1];
+    }
+    disorder.iter().any(|&b| b)
+}
+
+/// The lanes `(q, r, d, qs, rs)` of one slot.
+type Lanes<L> = (L, L, L, L, L);
+
+/// The arrays of an [`ActiveEdgeList`], borrowed together: slot `i` is `q[i]`, lane
+/// `i % 4` of `g[i / 4]` and `meta[i]`.
+struct Slots<'a, L: Lane> {
+    q: &'a mut [L],
+    g: &'a mut [Group<L>],
+    meta: &'a mut [EdgeMeta],
+}
+
+impl<L: Lane> Slots<'_, L> {
+    /// The lanes of slot `i`.
+    #[inline(always)]
+    fn lanes(&self, i: usize) -> Lanes<L> {
+        let (g, k) = (&self.g[i / GROUP], i % GROUP);
+        (self.q[i], g.r[k], g.d[k], g.qs[k], g.rs[k])
+    }
+
+    /// Writes the lanes of slot `i`.
+    #[inline(always)]
+    fn set_lanes(&mut self, i: usize, (q, r, d, qs, rs): Lanes<L>) {
+        self.q[i] = q;
+        let (g, k) = (&mut self.g[i / GROUP], i % GROUP);
+        g.r[k] = r;
+        g.d[k] = d;
+        g.qs[k] = qs;
+        g.rs[k] = rs;
+    }
+
+    /// Moves the lanes and meta of slot `from` to slot `to`.
+    #[inline(always)]
+    fn move_slot(&mut self, from: usize, to: usize) {
+        let l = self.lanes(from);
+        self.set_lanes(to, l);
+        self.meta[to] = self.meta[from];
+    }
+
+    /// Writes edge `e` (narrowed to the lanes) into slot `i`.
+    #[inline(always)]
+    fn put(&mut self, i: usize, e: &ActiveEdge) {
+        self.set_lanes(
+            i,
+            (L::of(e.q), L::of(e.r), L::of(e.d), L::of(e.qs), L::of(e.rs)),
+        );
+        self.meta[i] = EdgeMeta::of(e);
+    }
+}
+
+/// The constant part of an active edge besides its DDA increments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct EdgeSlope {
-    /// Denominator `D = 256·dy`.
-    pub d: i64,
-    /// Whole-pixel part of the per-scanline x step.
-    pub qs: i64,
-    /// Remainder part of the per-scanline x step, in `[0, D)`.
-    pub rs: i64,
+pub struct EdgeMeta {
     /// Last scanline covered (inclusive); always a row of the clip, so it fits `i32`.
     pub last: i32,
     /// +1 or −1.
@@ -113,15 +300,12 @@ pub struct EdgeSlope {
     pub succ: u32,
 }
 
-impl EdgeSlope {
-    /// The constant part of `e` (its last row fits `i32`: it is a row of the clip).
-    #[inline]
+impl EdgeMeta {
+    /// The meta part of `e` (its last row fits `i32`: it is a row of the clip).
+    #[inline(always)]
     fn of(e: &ActiveEdge) -> Self {
         debug_assert!(e.last >= i32::MIN as i64 && e.last <= i32::MAX as i64);
         Self {
-            d: e.d,
-            qs: e.qs,
-            rs: e.rs,
             last: e.last as i32,
             winding: e.winding,
             succ: e.succ,
@@ -130,22 +314,25 @@ impl EdgeSlope {
 }
 
 /// The active edge list: the edges covering the current scanline, sorted by `q`, as a
-/// structure of arrays (see the module documentation).
+/// structure of arrays in lanes of `L` (see the module documentation).
 #[derive(Debug, Clone)]
-pub struct ActiveEdgeList {
-    /// Crossing columns, sorted ascending.
-    q: Vec<i64>,
-    /// DDA remainders, in the order of `q`.
-    r: Vec<i64>,
-    /// Per-edge constants, in the order of `q`.
-    slope: Vec<EdgeSlope>,
+pub struct ActiveEdgeList<L: Lane = i64> {
+    /// Crossing columns, sorted ascending, padded with [`Lane::MAX`] to `GROUP · g.len()`.
+    q: Vec<L>,
+    /// The rest of the DDA state, edge `i` in lane `i % 4` of group `i / 4`; the lanes
+    /// after the last edge are padding ([`Group::PAD`]), and there are exactly
+    /// `⌈len / 4⌉` groups.
+    g: Vec<Group<L>>,
+    /// Last row, winding and successor of each edge, in list order; its length is the
+    /// number of edges.
+    meta: Vec<EdgeMeta>,
     /// The smallest `last` in the list (`i64::MAX` when empty): the next row where an edge
     /// retires.
     next_retire: i64,
     /// Edges being merged in, sorted by `q` before the merge.
     incoming: Vec<ActiveEdge>,
     /// Scratch: the NonZero boundaries of the current row.
-    bounds: Vec<i64>,
+    bounds: Vec<L>,
     /// Indices of the NonZero boundary edges in the current order (the first `nb`), valid
     /// while `bidx_valid`; `all_bounds` when every edge is one.
     bidx: Vec<u32>,
@@ -154,12 +341,12 @@ pub struct ActiveEdgeList {
     all_bounds: bool,
 }
 
-impl Default for ActiveEdgeList {
+impl<L: Lane> Default for ActiveEdgeList<L> {
     fn default() -> Self {
         Self {
             q: Vec::new(),
-            r: Vec::new(),
-            slope: Vec::new(),
+            g: Vec::new(),
+            meta: Vec::new(),
             next_retire: i64::MAX,
             incoming: Vec::new(),
             bounds: Vec::new(),
@@ -171,7 +358,7 @@ impl Default for ActiveEdgeList {
     }
 }
 
-impl ActiveEdgeList {
+impl<L: Lane> ActiveEdgeList<L> {
     /// An empty list.
     pub fn new() -> Self {
         Self::default()
@@ -180,8 +367,8 @@ impl ActiveEdgeList {
     /// Empties the list, keeping its allocations.
     pub fn clear(&mut self) {
         self.q.clear();
-        self.r.clear();
-        self.slope.clear();
+        self.g.clear();
+        self.meta.clear();
         self.incoming.clear();
         self.next_retire = i64::MAX;
         self.bidx_valid = false;
@@ -190,41 +377,63 @@ impl ActiveEdgeList {
     /// Number of active edges.
     #[inline]
     pub fn len(&self) -> usize {
-        self.q.len()
+        self.meta.len()
     }
 
     /// True when no edge is active.
     #[inline]
     pub fn is_empty(&self) -> bool {
-        self.q.is_empty()
+        self.meta.is_empty()
     }
 
     /// The crossing columns at the current scanline, sorted.
     #[inline]
-    pub fn crossings(&self) -> &[i64] {
-        &self.q
+    pub fn crossings(&self) -> &[L] {
+        &self.q[..self.meta.len()]
     }
 
     /// The active edges in list order, as edge records (for tests and traces).
     pub fn edges(&self) -> impl Iterator<Item = ActiveEdge> + '_ {
-        self.q
-            .iter()
-            .zip(&self.r)
-            .zip(&self.slope)
-            .map(|((&q, &r), s)| ActiveEdge {
-                q,
-                r,
-                d: s.d,
-                qs: s.qs,
-                rs: s.rs,
-                last: s.last as i64,
-                winding: s.winding,
-                succ: s.succ,
-            })
+        self.meta.iter().enumerate().map(|(i, m)| {
+            let (g, k) = (&self.g[i / GROUP], i % GROUP);
+            ActiveEdge {
+                q: self.q[i].wide(),
+                r: g.r[k].wide(),
+                d: g.d[k].wide(),
+                qs: g.qs[k].wide(),
+                rs: g.rs[k].wide(),
+                last: m.last as i64,
+                winding: m.winding,
+                succ: m.succ,
+            }
+        })
+    }
+
+    /// Sizes the groups for `n` edges (which must equal the new `meta.len()`) and writes
+    /// padding into the lanes after the first `n`.
+    fn repad(&mut self, n: usize) {
+        self.g.resize(n.div_ceil(GROUP), Group::PAD);
+        self.q.resize(self.g.len() * GROUP, L::MAX);
+        let p = self.q.len();
+        let mut sl = self.slots();
+        for i in n..p {
+            sl.set_lanes(i, (L::MAX, L::ZERO, L::ZERO, L::ZERO, L::ZERO));
+        }
+    }
+
+    /// The list's arrays, borrowed once (so that stores into them are known not to
+    /// change the vectors' own fields).
+    #[inline(always)]
+    fn slots(&mut self) -> Slots<'_, L> {
+        Slots {
+            q: &mut self.q,
+            g: &mut self.g,
+            meta: &mut self.meta,
+        }
     }
 
     /// Queues an edge to be merged by [`ActiveEdgeList::merge_incoming`]. Its `last` must
-    /// fit in `i32` (rows of a clip always do).
+    /// fit in `i32` (rows of a clip always do), its state in `L`.
     #[inline]
     pub fn queue(&mut self, e: ActiveEdge) {
         self.incoming.push(e);
@@ -244,7 +453,7 @@ impl ActiveEdgeList {
 
     /// Inserts one edge into the sorted list (after the listed edges with the same `q`):
     /// appended, then moved down past the edges with a greater `q`. Its `last` must fit
-    /// in `i32`.
+    /// in `i32`, its state in `L`.
     #[inline(never)]
     pub fn insert(&mut self, e: &ActiveEdge) {
         self.bidx_valid = false;
@@ -253,26 +462,26 @@ impl ActiveEdgeList {
 
     #[inline(always)]
     fn insert_one(&mut self, e: &ActiveEdge) {
-        let s = EdgeSlope::of(e);
-        self.q.push(e.q);
-        self.r.push(e.r);
-        self.slope.push(s);
-        let n = self.q.len();
-        let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
-        let mut j = n - 1;
-        while j > 0 && q[j - 1] > e.q {
-            q[j] = q[j - 1];
-            r[j] = r[j - 1];
-            slope[j] = slope[j - 1];
+        let n = self.meta.len();
+        if n == self.q.len() {
+            // No padding lane left: add a group of them (slot n is overwritten below).
+            self.q.extend([L::MAX; GROUP]);
+            self.g.push(Group::PAD);
+        }
+        let m = EdgeMeta::of(e);
+        self.meta.push(m);
+        let eq = L::of(e.q);
+        let mut sl = self.slots();
+        let mut j = n;
+        while j > 0 && sl.q[j - 1] > eq {
+            sl.move_slot(j - 1, j);
             j -= 1;
         }
-        q[j] = e.q;
-        r[j] = e.r;
-        slope[j] = s;
-        self.next_retire = self.next_retire.min(e.last);
-        if self.bounds.len() < n {
-            self.bounds.resize(n, 0);
+        sl.set_lanes(j, (eq, L::of(e.r), L::of(e.d), L::of(e.qs), L::of(e.rs)));
+        if j != n {
+            sl.meta[j] = m;
         }
+        self.next_retire = self.next_retire.min(e.last);
     }
 
     #[inline(never)]
@@ -305,37 +514,31 @@ impl ActiveEdgeList {
         } else {
             self.incoming.sort_by_key(|e| e.q);
         }
-        let n = self.q.len();
+        let n = self.meta.len();
         let k = self.incoming.len();
-        let filler = EdgeSlope {
-            d: 1,
-            qs: 0,
-            rs: 0,
+        let filler = EdgeMeta {
             last: 0,
             winding: 0,
             succ: NIL,
         };
-        self.q.resize(n + k, 0);
-        self.r.resize(n + k, 0);
-        self.slope.resize(n + k, filler);
-        if self.bounds.len() < n + k {
-            self.bounds.resize(n + k, 0);
-        }
-        let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
+        self.meta.resize(n + k, filler);
+        self.repad(n + k);
+        let mut sl = Slots {
+            q: &mut self.q,
+            g: &mut self.g,
+            meta: &mut self.meta,
+        };
         let mut i = n;
         let mut out = n + k;
         for e in self.incoming.drain(..).rev() {
-            while i > 0 && q[i - 1] > e.q {
+            let eq = L::of(e.q);
+            while i > 0 && sl.q[i - 1] > eq {
                 i -= 1;
                 out -= 1;
-                q[out] = q[i];
-                r[out] = r[i];
-                slope[out] = slope[i];
+                sl.move_slot(i, out);
             }
             out -= 1;
-            q[out] = e.q;
-            r[out] = e.r;
-            slope[out] = EdgeSlope::of(&e);
+            sl.put(out, &e);
             self.next_retire = self.next_retire.min(e.last);
         }
     }
@@ -346,30 +549,28 @@ impl ActiveEdgeList {
     /// not change (nothing moved, or edges only passed edges of their own winding).
     #[inline(never)]
     pub fn sort(&mut self) {
-        let n = self.q.len();
-        let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
-        for i in 1..n {
-            if q[i - 1] <= q[i] {
-                continue;
-            }
+        let n = self.meta.len();
+        let mut sl = self.slots();
+        let mut mixed = false;
+        let mut i = 0;
+        // Each time, the next edge left of its predecessor (the prefix before it is sorted).
+        while let Some(p) = sl.q[i..n].windows(2).position(|w| w[1] < w[0]) {
+            i += p + 1;
+            let cq = sl.q[i];
             // The order changed, and with it the NonZero boundaries if the winding
             // sequence did: only when the moved edge passes one of the other winding.
-            let (cq, cr, cs) = (q[i], r[i], slope[i]);
+            let (cl, cm) = (sl.lanes(i), sl.meta[i]);
             let mut j = i;
-            let mut mixed = false;
-            while j > 0 && q[j - 1] > cq {
-                mixed |= slope[j - 1].winding != cs.winding;
-                q[j] = q[j - 1];
-                r[j] = r[j - 1];
-                slope[j] = slope[j - 1];
+            while j > 0 && sl.q[j - 1] > cq {
+                mixed |= sl.meta[j - 1].winding != cm.winding;
+                sl.move_slot(j - 1, j);
                 j -= 1;
             }
-            q[j] = cq;
-            r[j] = cr;
-            slope[j] = cs;
-            if mixed {
-                self.bidx_valid = false;
-            }
+            sl.set_lanes(j, cl);
+            sl.meta[j] = cm;
+        }
+        if mixed {
+            self.bidx_valid = false;
         }
     }
 
@@ -382,25 +583,23 @@ impl ActiveEdgeList {
         }
     }
 
+    /// Keeps only the edges with `last > y`, in order, and re-pads the lanes.
     #[inline(never)]
     fn compact(&mut self, y: i64) {
         self.bidx_valid = false;
-        let (q, r, slope) = (&mut self.q, &mut self.r, &mut self.slope);
         let mut k = 0;
         let mut next = i64::MAX;
-        for i in 0..q.len() {
-            let s = slope[i];
-            if s.last as i64 > y {
-                q[k] = q[i];
-                r[k] = r[i];
-                slope[k] = s;
-                next = next.min(s.last as i64);
+        let n = self.meta.len();
+        let mut sl = self.slots();
+        for i in 0..n {
+            let last = sl.meta[i].last as i64;
+            if last > y {
+                sl.move_slot(i, k);
+                next = next.min(last);
                 k += 1;
             }
         }
-        q.truncate(k);
-        r.truncate(k);
-        slope.truncate(k);
+        self.shrink(k, n);
         self.next_retire = next;
     }
 
@@ -408,16 +607,7 @@ impl ActiveEdgeList {
     /// made two edges cross.
     #[inline]
     pub fn step(&mut self) {
-        let mut prev = i64::MIN;
-        let mut disorder = false;
-        for ((q, r), s) in self.q.iter_mut().zip(self.r.iter_mut()).zip(&self.slope) {
-            let (nq, nr) = dda_step(*q, *r, s.d, s.qs, s.rs);
-            *q = nq;
-            *r = nr;
-            disorder |= nq < prev;
-            prev = nq;
-        }
-        if disorder {
+        if step_groups(&mut self.q, &mut self.g) {
             self.sort();
         }
     }
@@ -428,7 +618,7 @@ impl ActiveEdgeList {
     /// that its bucket does not merge it again, or dropped when it has none. Then restores
     /// the order by `q` if anything moved out of it. At a vertex that is not a local
     /// extremum this costs nothing beyond the step: no compaction, no merge.
-    #[inline]
+    #[inline(always)]
     pub fn advance(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
         if y < self.next_retire {
             self.step();
@@ -439,60 +629,71 @@ impl ActiveEdgeList {
 
     #[inline(never)]
     fn advance_retiring(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
-        let n = self.q.len();
-        let (q, r, slope) = (&mut self.q[..n], &mut self.r[..n], &mut self.slope[..n]);
-        // One pass: step each edge that stays, give each retiring edge's slot to its
-        // successor, in place, and note whether the result is out of order; only edges
+        let n = self.meta.len();
+        // Step every edge (those that retire too, one row past their last: the result is
+        // overwritten or dropped, and stays in the lanes, see the module documentation),
+        // then give each retiring edge's slot to its successor, in place; only edges
         // without a successor (at a local maximum of their contour) leave the list, by
         // compaction below.
+        step_groups(&mut self.q, &mut self.g);
         let mut next = i64::MAX;
         let mut dropped = false;
-        let mut prev = i64::MIN;
-        let mut disorder = false;
+        let mut sl = self.slots();
         for i in 0..n {
-            let s = slope[i];
-            if s.last as i64 > y {
-                (q[i], r[i]) = dda_step(q[i], r[i], s.d, s.qs, s.rs);
-                next = next.min(s.last as i64);
-            } else if s.succ != NIL {
-                let e = table[s.succ as usize];
-                debug_assert!(!placed[s.succ as usize]);
-                placed[s.succ as usize] = true;
-                q[i] = e.q;
-                r[i] = e.r;
-                slope[i] = EdgeSlope::of(&e);
+            let m = sl.meta[i];
+            if m.last as i64 > y {
+                next = next.min(m.last as i64);
+            } else if m.succ != NIL {
+                let e = table[m.succ as usize];
+                debug_assert!(!placed[m.succ as usize]);
+                placed[m.succ as usize] = true;
+                sl.put(i, &e);
                 next = next.min(e.last);
             } else {
                 dropped = true;
-                continue;
             }
-            disorder |= q[i] < prev;
-            prev = q[i];
         }
         // A successor has the winding of the edge it replaces (the edge table links only
         // those), so the NonZero boundaries change only when an edge leaves (or, below,
         // when the sort moves one).
         if dropped {
-            self.bidx_valid = false;
             // Successors start at y + 1, so `last > y` keeps exactly the edges that stay.
             let mut k = 0;
             for i in 0..n {
-                if slope[i].last as i64 > y {
-                    q[k] = q[i];
-                    r[k] = r[i];
-                    slope[k] = slope[i];
+                if sl.meta[i].last as i64 > y {
+                    sl.move_slot(i, k);
                     k += 1;
                 }
             }
-            self.q.truncate(k);
-            self.r.truncate(k);
-            self.slope.truncate(k);
+            self.bidx_valid = false;
+            self.shrink(k, n);
         }
         self.next_retire = next;
-        // Compaction keeps the order of the edges that stay.
+        // Successors start where their predecessors ended, but may pass a neighbour (and
+        // the step may have made two edges cross): a branch-free check of every
+        // neighbouring pair, then the sort only if one is out of order.
+        let q = &self.q[..self.meta.len()];
+        let disorder = q
+            .iter()
+            .zip(q.iter().skip(1))
+            .fold(false, |d, (a, b)| d | (b < a));
         if disorder {
             self.sort();
         }
+    }
+
+    /// Shrinks the list from `n` edges to its first `k` (which hold the edges kept),
+    /// writing padding into the lanes from `k` to the end of its last group.
+    #[inline(always)]
+    fn shrink(&mut self, k: usize, n: usize) {
+        let p = k.div_ceil(GROUP);
+        let mut sl = self.slots();
+        for i in k..n.min(p * GROUP) {
+            sl.set_lanes(i, (L::MAX, L::ZERO, L::ZERO, L::ZERO, L::ZERO));
+        }
+        self.meta.truncate(k);
+        self.q.truncate(p * GROUP);
+        self.g.truncate(p);
     }
 
     /// Emits the maximal inside runs of the current (sorted) list on row `y`, clipped to
@@ -505,26 +706,27 @@ impl ActiveEdgeList {
         cx1: i64,
         emit: &mut impl FnMut(Span),
     ) {
-        if EVEN_ODD {
-            emit_pairs(&self.q, y as i32, cx0, cx1, emit);
-        } else {
-            // Which edges are boundaries depends only on the order of the windings, so it
-            // is found again only after the list changed (a merge, retirement or re-sort);
-            // when every edge is one (a simple polygon's rows), the crossings are the pairs.
-            if !self.bidx_valid {
-                self.find_boundaries();
-            }
-            if self.all_bounds {
-                emit_pairs(&self.q, y as i32, cx0, cx1, emit);
-            } else {
-                let m = self.nb;
-                let b = &mut self.bounds[..m];
-                for (b, &i) in b.iter_mut().zip(&self.bidx[..m]) {
-                    *b = self.q[i as usize];
-                }
-                emit_pairs(&self.bounds[..m], y as i32, cx0, cx1, emit);
-            }
+        let n = self.meta.len();
+        // The crossings (EvenOdd, or NonZero when every edge is a boundary) or the NonZero
+        // boundaries, gathered into one sorted slice. Which edges are boundaries depends
+        // only on the order of the windings, so it is found again only after the list
+        // changed (a merge, retirement or re-sort).
+        if !EVEN_ODD && !self.bidx_valid {
+            self.find_boundaries();
         }
+        if self.bounds.len() < n {
+            self.bounds.resize(n, L::ZERO);
+        }
+        let m = if EVEN_ODD || self.all_bounds {
+            self.bounds[..n].copy_from_slice(&self.q[..n]);
+            n
+        } else {
+            for j in 0..self.nb {
+                self.bounds[j] = self.q[self.bidx[j] as usize];
+            }
+            self.nb
+        };
+        emit_pairs(&self.bounds[..m], y as i32, cx0, cx1, emit);
     }
 
     /// Emits the inside pixels of the current (sorted) list, clipped to `[cx0, cx1)`, as
@@ -539,7 +741,8 @@ impl ActiveEdgeList {
     ) {
         // Without `CLAMP` the caller guarantees every crossing lies in `[cx0, cx1]`, so
         // the pairs need no clipping (an odd last crossing is clipped either way).
-        let clip = |a: i64, e: i64| {
+        let clip = |a: L, e: L| {
+            let (a, e) = (a.wide(), e.wide());
             if CLAMP {
                 (a.max(cx0), e.min(cx1))
             } else {
@@ -550,8 +753,9 @@ impl ActiveEdgeList {
         if !EVEN_ODD && !self.bidx_valid {
             self.find_boundaries();
         }
+        let n = self.meta.len();
         if EVEN_ODD || self.all_bounds {
-            let mut pairs = self.q.chunks_exact(2);
+            let mut pairs = self.q[..n].chunks_exact(2);
             for p in &mut pairs {
                 let (a, e) = clip(p[0], p[1]);
                 if a < e {
@@ -559,22 +763,23 @@ impl ActiveEdgeList {
                 }
             }
             if let [a] = *pairs.remainder() {
-                let a = a.max(cx0);
+                let a = a.wide().max(cx0);
                 if a < cx1 {
                     emit(a, cx1);
                 }
             }
         } else {
-            let q: &[i64] = &self.q;
+            let q: &[L] = &self.q[..n];
+            let q = |i: u32| q[i as usize];
             let mut pairs = self.bidx[..self.nb].chunks_exact(2);
             for p in &mut pairs {
-                let (a, e) = clip(q[p[0] as usize], q[p[1] as usize]);
+                let (a, e) = clip(q(p[0]), q(p[1]));
                 if a < e {
                     emit(a, e);
                 }
             }
             if let [i] = *pairs.remainder() {
-                let a = q[i as usize].max(cx0);
+                let a = q(i).wide().max(cx0);
                 if a < cx1 {
                     emit(a, cx1);
                 }
@@ -588,16 +793,16 @@ impl ActiveEdgeList {
     fn find_boundaries(&mut self) {
         // Every index is written at the current count, which advances only at a boundary:
         // no branch per edge.
-        let n = self.slope.len();
+        let n = self.meta.len();
         if self.bidx.len() < n {
             self.bidx.resize(n, 0);
         }
         let b = &mut self.bidx[..n];
         let mut k = 0;
         let mut wind: i64 = 0;
-        for (i, s) in self.slope.iter().enumerate() {
+        for (i, m) in self.meta.iter().enumerate() {
             let w0 = wind;
-            wind += s.winding as i64;
+            wind += m.winding as i64;
             b[k] = i as u32;
             k += ((w0 == 0) != (wind == 0)) as usize;
         }
@@ -614,16 +819,16 @@ impl ActiveEdgeList {
 /// run between two that touch it), then clipped: the same result as clipping first and
 /// merging after, with a single call of `emit`.
 #[inline(always)]
-fn emit_pairs(b: &[i64], y: i32, cx0: i64, cx1: i64, emit: &mut impl FnMut(Span)) {
+fn emit_pairs<L: Lane>(b: &[L], y: i32, cx0: i64, cx1: i64, emit: &mut impl FnMut(Span)) {
     let n = b.len();
     // b_k, with b_n standing for the clip's right side (read only when n is odd).
-    let at = |k: usize| if k < n { b[k] } else { cx1 };
+    let at = |k: usize| if k < n { b[k].wide() } else { cx1 };
     let mut k = 0;
     while k < n {
-        let a = b[k];
+        let a = b[k].wide();
         let mut e = at(k + 1);
         k += 2;
-        while k < n && b[k] == e {
+        while k < n && b[k].wide() == e {
             e = at(k + 1);
             k += 2;
         }
@@ -644,7 +849,12 @@ fn emit_pairs(b: &[i64], y: i32, cx0: i64, cx1: i64, emit: &mut impl FnMut(Span)
 pub struct ScanlineFiller {
     snapped: Vec<Vec<SnappedPoint>>,
     table: EdgeTable<ActiveEdge>,
-    ael: ActiveEdgeList,
+    /// The active list in `i64` lanes, for polygons beyond the `i32` bounds.
+    ael: ActiveEdgeList<i64>,
+    /// The active list in `i32` lanes (see the module documentation for the bounds).
+    ael32: ActiveEdgeList<i32>,
+    /// The last prepared polygon fits `i32` lanes.
+    lanes32: bool,
     /// Per table edge: already put in the list as a successor (its bucket skips it).
     placed: Vec<bool>,
     /// The spans of the current row.
@@ -691,25 +901,30 @@ impl ScanlineFiller {
             return Ok(());
         };
         let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
-        let row = &mut self.row;
-        sweep(
-            &self.table,
-            &mut self.placed,
-            &mut self.ael,
-            ry0,
-            ry1,
-            |ael, y| {
-                row.clear();
-                let mut push = |s: Span| row.push(s);
-                match rule {
-                    FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut push),
-                    FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut push),
-                }
-                if !row.is_empty() {
-                    emit(y as i32, row);
-                }
-            },
-        );
+        let (table, placed, row) = (&self.table, &mut self.placed, &mut self.row);
+        if self.lanes32 {
+            rows_with(
+                table,
+                placed,
+                &mut self.ael32,
+                row,
+                (ry0, ry1),
+                rule,
+                (cx0, cx1),
+                &mut emit,
+            );
+        } else {
+            rows_with(
+                table,
+                placed,
+                &mut self.ael,
+                row,
+                (ry0, ry1),
+                rule,
+                (cx0, cx1),
+                &mut emit,
+            );
+        }
         Ok(())
     }
 
@@ -731,24 +946,30 @@ impl ScanlineFiller {
             return Ok(());
         };
         let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
-        let (table, placed, ael) = (&self.table, &mut self.placed, &mut self.ael);
-        let mut run = |a: i64, b: i64, y: i64| sink.run(y as i32, a as i32, b as i32);
-        // When every vertex lies in the clip's columns (grid x in `[256·cx0, 256·cx1]`),
-        // every crossing does, and so does its first pixel centre at or right of it:
-        // `cx0 <= q <= cx1`, and the runs need no clipping.
-        match (rule, self.inside_x) {
-            (FillRule::NonZero, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-                ael.emit_runs::<false, true>(cx0, cx1, &mut |a, b| run(a, b, y))
-            }),
-            (FillRule::NonZero, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-                ael.emit_runs::<false, false>(cx0, cx1, &mut |a, b| run(a, b, y))
-            }),
-            (FillRule::EvenOdd, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-                ael.emit_runs::<true, true>(cx0, cx1, &mut |a, b| run(a, b, y))
-            }),
-            (FillRule::EvenOdd, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-                ael.emit_runs::<true, false>(cx0, cx1, &mut |a, b| run(a, b, y))
-            }),
+        let (table, placed) = (&self.table, &mut self.placed);
+        let (rows, cols, inside) = ((ry0, ry1), (cx0, cx1), self.inside_x);
+        if self.lanes32 {
+            runs_with(
+                table,
+                placed,
+                &mut self.ael32,
+                rows,
+                rule,
+                cols,
+                inside,
+                &mut sink,
+            );
+        } else {
+            runs_with(
+                table,
+                placed,
+                &mut self.ael,
+                rows,
+                rule,
+                cols,
+                inside,
+                &mut sink,
+            );
         }
         Ok(())
     }
@@ -776,6 +997,7 @@ impl ScanlineFiller {
         // give the extent without forming the edges; flat contours cover nothing.
         let (mut ry0, mut ry1) = (i64::MAX, i64::MIN);
         let (mut xmin, mut xmax) = (i64::MAX, i64::MIN);
+        let (mut gymin, mut gymax) = (i64::MAX, i64::MIN);
         for c in self.snapped.iter().filter(|c| c.len() >= 3) {
             let (mut ymin, mut ymax) = (i64::MAX, i64::MIN);
             for p in c {
@@ -784,6 +1006,8 @@ impl ScanlineFiller {
                 xmin = xmin.min(p.x);
                 xmax = xmax.max(p.x);
             }
+            gymin = gymin.min(ymin);
+            gymax = gymax.max(ymax);
             let f = div_ceil(ymin, SUBPIXEL).max(cy0);
             let l = div_ceil(ymax, SUBPIXEL).min(cy1);
             if f < l {
@@ -794,6 +1018,9 @@ impl ScanlineFiller {
         if ry0 >= ry1 {
             return Ok(None);
         }
+        // The `i32` lane bounds of the module documentation (every edge's `dy` is at most
+        // the vertices' y extent, its `|dx|` at most `xmax − xmin`).
+        self.lanes32 = xmin > -LANE32_X && xmax < LANE32_X && gymax - gymin < LANE32_DY;
         // (Exact on the right, where `q <= cx1` iff `x_e <= 256·cx1`; conservative on the
         // left, where `q >= cx0` already iff `x_e > 256·(cx0 − 1)`.)
         self.inside_x = xmin >= cx0 * SUBPIXEL && xmax <= cx1 * SUBPIXEL;
@@ -919,7 +1146,11 @@ impl ScanlineFiller {
         }
         self.placed.clear();
         self.placed.resize(table.edges.len(), false);
-        self.ael.clear();
+        if self.lanes32 {
+            self.ael32.clear();
+        } else {
+            self.ael.clear();
+        }
         Ok(Some((ry0, ry1)))
     }
 
@@ -950,17 +1181,83 @@ impl<F: FnMut(i32, i32, i32)> RunSink for F {
     }
 }
 
+/// `i32` lanes hold the DDA state exactly when every snapped `|x|` is below this (grid
+/// units; 4 194 304 px) ...
+pub const LANE32_X: i64 = 1 << 30;
+/// ... and the snapped vertices' y extent is below this (grid units; 32 768 px).
+pub const LANE32_DY: i64 = 1 << 23;
+
+/// The maximal spans of every row, handed to `emit` a row at a time (the sweep of
+/// [`ScanlineFiller::for_each_row`] in lanes of `L`).
+#[allow(clippy::too_many_arguments)]
+fn rows_with<L: Lane>(
+    table: &EdgeTable<ActiveEdge>,
+    placed: &mut [bool],
+    ael: &mut ActiveEdgeList<L>,
+    row: &mut Vec<Span>,
+    (ry0, ry1): (i64, i64),
+    rule: FillRule,
+    (cx0, cx1): (i64, i64),
+    emit: &mut impl FnMut(i32, &[Span]),
+) {
+    sweep(table, placed, ael, ry0, ry1, |ael, y| {
+        row.clear();
+        let mut push = |s: Span| row.push(s);
+        match rule {
+            FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut push),
+            FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut push),
+        }
+        if !row.is_empty() {
+            emit(y as i32, row);
+        }
+    });
+}
+
+/// The unmerged runs of every row into `sink` (the sweep of
+/// [`ScanlineFiller::for_each_run`] in lanes of `L`). `inside` says every crossing lies in
+/// `[cx0, cx1]`, so the runs need no clipping.
+#[allow(clippy::too_many_arguments)]
+fn runs_with<L: Lane>(
+    table: &EdgeTable<ActiveEdge>,
+    placed: &mut [bool],
+    ael: &mut ActiveEdgeList<L>,
+    (ry0, ry1): (i64, i64),
+    rule: FillRule,
+    (cx0, cx1): (i64, i64),
+    inside: bool,
+    sink: &mut impl RunSink,
+) {
+    let mut run = |a: i64, b: i64, y: i64| sink.run(y as i32, a as i32, b as i32);
+    // When every vertex lies in the clip's columns (grid x in `[256·cx0, 256·cx1]`),
+    // every crossing does, and so does its first pixel centre at or right of it:
+    // `cx0 <= q <= cx1`, and the runs need no clipping.
+    match (rule, inside) {
+        (FillRule::NonZero, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+            ael.emit_runs::<false, true>(cx0, cx1, &mut |a, b| run(a, b, y))
+        }),
+        (FillRule::NonZero, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+            ael.emit_runs::<false, false>(cx0, cx1, &mut |a, b| run(a, b, y))
+        }),
+        (FillRule::EvenOdd, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+            ael.emit_runs::<true, true>(cx0, cx1, &mut |a, b| run(a, b, y))
+        }),
+        (FillRule::EvenOdd, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
+            ael.emit_runs::<true, false>(cx0, cx1, &mut |a, b| run(a, b, y))
+        }),
+    }
+}
+
 /// The sweep over rows `ry0..ry1` of a filled edge table: at each row the bucket's edges
 /// (those not already placed as successors) are merged into the active list, `row(ael, y)`
 /// reads the row, and the list advances to the next row.
 #[inline(always)]
-fn sweep(
+fn sweep<L: Lane>(
     table: &EdgeTable<ActiveEdge>,
     placed: &mut [bool],
-    ael: &mut ActiveEdgeList,
+    ael: &mut ActiveEdgeList<L>,
     ry0: i64,
     ry1: i64,
-    mut row: impl FnMut(&mut ActiveEdgeList, i64),
+    mut row: impl FnMut(&mut ActiveEdgeList<L>, i64),
 ) {
     let heads = &table.head[..(ry1 - ry0) as usize];
     for (y, &head) in (ry0..ry1).zip(heads) {
@@ -1046,9 +1343,14 @@ mod tests {
 
     /// Row walk, merge, retirement, DDA step and re-sort against the definitions, on
     /// random lists with many equal `q` (ties), odd counts, edges crossing between rows and
-    /// edges retiring at the row.
+    /// edges retiring at the row, in both lane widths.
     #[test]
     fn row_pass_matches_definitions() {
+        row_pass_in_lanes::<i64>();
+        row_pass_in_lanes::<i32>();
+    }
+
+    fn row_pass_in_lanes<L: Lane>() {
         let mut rng = Pcg64::seed_from_u64(31);
         for case in 0..20_000 {
             let y = 5i64;
@@ -1060,7 +1362,7 @@ mod tests {
                 v
             };
             let new: Vec<ActiveEdge> = (0..k).map(|_| random_edge(&mut rng, y)).collect();
-            let mut ael = ActiveEdgeList::new();
+            let mut ael = ActiveEdgeList::<L>::new();
             for e in &old {
                 ael.queue(*e);
             }
@@ -1127,11 +1429,52 @@ mod tests {
         }
     }
 
+    /// The lane width follows the bounds of the module documentation: `i32` exactly when
+    /// every snapped `|x| < 2^30` and the y extent is below `2^23` grid units.
+    #[test]
+    fn lane_choice_follows_the_bounds() {
+        // Written out, not the constants of the module (a moved constant must fail here).
+        const LANE32_X: i64 = 1 << 30;
+        const LANE32_DY: i64 = 1 << 23;
+        let px = |g: i64| g as f64 / 256.0;
+        let clip = Rect::new(-10, -10, 10, 10);
+        let mut f = ScanlineFiller::new();
+        let lanes32 = |f: &mut ScanlineFiller, c: Vec<[f64; 2]>| {
+            assert!(f.prepare(&[c], clip).unwrap().is_some());
+            f.lanes32
+        };
+        let y0 = -2560;
+        // Wide: a flat edge from x = −a to x = b.
+        let wide = |a: i64, b: i64| vec![[px(-a), px(y0)], [px(b), px(y0 + 1)], [0.0, 20.0]];
+        assert!(lanes32(&mut f, wide(LANE32_X - 1, LANE32_X - 1)));
+        assert!(!lanes32(&mut f, wide(LANE32_X, LANE32_X - 1)));
+        assert!(!lanes32(&mut f, wide(LANE32_X - 1, LANE32_X)));
+        // Tall: the y extent of all contours.
+        let tall = |ext: i64| vec![[px(-2560), px(y0)], [px(2560), px(y0)], [0.0, px(y0 + ext)]];
+        assert!(lanes32(&mut f, tall(LANE32_DY - 1)));
+        assert!(!lanes32(&mut f, tall(LANE32_DY)));
+        let two = [tall(5120), {
+            let mut c = tall(5120);
+            c[2][1] = px(y0 - (LANE32_DY - 5120));
+            c
+        }];
+        assert!(f.prepare(&two, clip).unwrap().is_some() && !f.lanes32);
+        // Huge input takes the i64 lanes.
+        assert!(!lanes32(
+            &mut f,
+            vec![[-1e9, -1e9], [1e9, -1e9], [0.0, 1e9]]
+        ));
+        assert!(lanes32(
+            &mut f,
+            vec![[-50.0, -50.0], [50.0, -50.0], [0.0, 50.0]]
+        ));
+    }
+
     /// A bucket of many edges merges in O(n + k log k) and stays sorted.
     #[test]
     fn large_bucket_merges_sorted() {
         let mut rng = Pcg64::seed_from_u64(5);
-        let mut ael = ActiveEdgeList::new();
+        let mut ael = ActiveEdgeList::<i64>::new();
         for _ in 0..3 {
             for _ in 0..5000 {
                 let mut e = random_edge(&mut rng, 0);

@@ -559,6 +559,15 @@ impl<L: Lane> ActiveEdgeList<L> {
             let cq = sl.q[i];
             // The order changed, and with it the NonZero boundaries if the winding
             // sequence did: only when the moved edge passes one of the other winding.
+            if i < 2 || sl.q[i - 2] <= cq {
+                // It moves by one place (two edges crossed): a swap.
+                let (a, b) = (sl.lanes(i - 1), sl.lanes(i));
+                sl.set_lanes(i - 1, b);
+                sl.set_lanes(i, a);
+                sl.meta.swap(i - 1, i);
+                mixed |= sl.meta[i - 1].winding != sl.meta[i].winding;
+                continue;
+            }
             let (cl, cm) = (sl.lanes(i), sl.meta[i]);
             let mut j = i;
             while j > 0 && sl.q[j - 1] > cq {
@@ -637,7 +646,8 @@ impl<L: Lane> ActiveEdgeList<L> {
         // compaction below.
         step_groups(&mut self.q, &mut self.g);
         let mut next = i64::MAX;
-        let mut dropped = false;
+        // The first slot whose edge leaves (n when none does).
+        let mut first_drop = n;
         let mut sl = self.slots();
         for i in 0..n {
             let m = sl.meta[i];
@@ -650,16 +660,17 @@ impl<L: Lane> ActiveEdgeList<L> {
                 sl.put(i, &e);
                 next = next.min(e.last);
             } else {
-                dropped = true;
+                first_drop = first_drop.min(i);
             }
         }
         // A successor has the winding of the edge it replaces (the edge table links only
         // those), so the NonZero boundaries change only when an edge leaves (or, below,
         // when the sort moves one).
-        if dropped {
-            // Successors start at y + 1, so `last > y` keeps exactly the edges that stay.
-            let mut k = 0;
-            for i in 0..n {
+        if first_drop < n {
+            // Successors start at y + 1, so `last > y` keeps exactly the edges that stay;
+            // the slots before the first that leaves stay where they are.
+            let mut k = first_drop;
+            for i in first_drop + 1..n {
                 if sl.meta[i].last as i64 > y {
                     sl.move_slot(i, k);
                     k += 1;

@@ -2,9 +2,9 @@
 //! loads a mesh and an N×6 f32 .npy of rays, builds, and runs the serial batch query
 //! `reps` times, printing the best. With a fifth argument `count`, it also prints work
 //! counts of the closest-hit traversal (nodes, packets, entered children per ray).
-use scanray_trace::accel::bvh4::{leaf_range, TravRay, LEAF, SLAB_SCALE};
-use scanray_trace::accel::bvh8::Bvh8;
+use scanray_trace::accel::bvh8::{leaf_range, Bvh8, LEAF};
 use scanray_trace::accel::simd::Scalar8;
+use scanray_trace::accel::slab::{TravRay, SLAB_SCALE};
 use scanray_trace::accel::triangle::RayPre;
 use scanray_trace::accel::{Accel, BuildOptions, Ray32};
 

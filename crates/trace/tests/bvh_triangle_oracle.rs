@@ -1,14 +1,12 @@
 //! The f32 watertight triangle test against an f64 Möller–Trumbore reference: same
 //! verdict wherever the hit is not within 1e-4 (barycentric) of an edge, where f64 is
-//! unambiguous; `t` within 1e-5 relative. Packets of four and of eight agree with the
-//! scalar kernel.
+//! unambiguous; `t` within 1e-5 relative. Packets of eight agree with the scalar kernel.
 
 mod support;
 
-use glam::Vec4;
 use rand::Rng;
-use scanray_trace::accel::simd::{Scalar4, Scalar8};
-use scanray_trace::accel::triangle::{intersect_triangle, RayPre, Tri4, Tri8};
+use scanray_trace::accel::simd::Scalar8;
+use scanray_trace::accel::triangle::{intersect_triangle, RayPre, Tri8};
 use support::*;
 
 fn moller(
@@ -73,41 +71,6 @@ fn agrees_with_f64_reference_away_from_edges() {
 }
 
 #[test]
-fn packets_equal_scalar_kernel() {
-    let mut r = rng(22);
-    for _ in 0..50_000 {
-        let n = r.gen_range(1..=4);
-        let tris: Vec<([[f32; 3]; 3], u32)> = (0..n)
-            .map(|i| ([0; 3].map(|_| point(&mut r, -1.0, 1.0)), i as u32))
-            .collect();
-        let p = Tri4::pack(&tris);
-        let o = point(&mut r, -2.0, 2.0);
-        let mut d = point(&mut r, -1.0, 1.0);
-        if r.gen_bool(0.2) {
-            // aim at a vertex or an edge point
-            let v = tris[0].0[r.gen_range(0..3)];
-            d = [v[0] - o[0], v[1] - o[1], v[2] - o[2]];
-        }
-        let pre = RayPre::new(o, d);
-        let (t_min, t_max) = if r.gen_bool(0.5) {
-            (0.0, f32::INFINITY)
-        } else {
-            (0.3, r.gen_range(0.3..3.0))
-        };
-        let simd = p.intersect::<Vec4>(&pre, t_min, t_max);
-        let scal = p.intersect::<Scalar4>(&pre, t_min, t_max);
-        assert_eq!(simd, scal);
-        for (lane, (tri, _)) in tris.iter().enumerate() {
-            let want = intersect_triangle(&pre, tri[0], tri[1], tri[2], t_min, t_max);
-            assert_eq!(simd.0 & (1 << lane) != 0, want.is_some());
-            if let Some(h) = want {
-                assert_eq!((simd.1[lane], simd.2[lane], simd.3[lane]), (h.t, h.u, h.v));
-            }
-        }
-    }
-}
-
-#[test]
 fn eight_wide_packets_equal_scalar_kernel() {
     // Lanes hit at vertices and edges (the f64 fallback), t ranges that cut hits, and
     // partly filled packets (unused lanes repeat lane 0: they report exactly lane 0's
@@ -153,10 +116,6 @@ fn eight_wide_packets_equal_scalar_kernel() {
                 assert_eq!((ts[lane], us[lane], vs[lane]), (h.t, h.u, h.v));
             }
         }
-        // The four-wide packet of the first four triangles gives the same lanes.
-        let q = Tri4::pack(&tris[..n.min(4)]);
-        let m4 = q.intersect::<Scalar4>(&pre, t_min, t_max).0;
-        assert_eq!(m4 & ((1 << n.min(4)) - 1), mask & ((1 << n.min(4)) - 1));
     }
     assert!(hits > 5_000, "too few hits ({hits})");
 }

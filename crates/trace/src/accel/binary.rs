@@ -2,14 +2,18 @@
 //! its parent; the node stores the right child's index), traversed nearer child first by
 //! the sign of the ray direction along the node's split axis (pbrt-v4 `BVHAggregate`).
 //!
-//! Scalar slab test with Ize's `1 + 2·γ(3)` bound (see [`super::bvh4`]) and the scalar
+//! Scalar slab test with Ize's `1 + 2·γ(3)` bound (see [`super::slab`]) and the scalar
 //! watertight triangle test. It is the reference the wide BVH is checked against, and
 //! the structure `--stats` reports SAH costs for.
 
 use super::build::{Box3, BuildNode};
-use super::bvh4::{TravRay, SLAB_SCALE, STACK};
+use super::slab::{TravRay, SLAB_SCALE};
 use super::triangle::{intersect_triangle, RayPre};
 use super::{Hit32, Ray32};
+
+/// Traversal stack entries: one far child per level, and the build bounds the depth by
+/// 40 + 27 levels (see [`super::build`]), so 320 is ample.
+const STACK: usize = 320;
 
 /// Marks a leaf in [`BinNode::meta`]; the low bits hold its primitive count.
 pub(crate) const LEAF_FLAG: u32 = 1 << 31;

@@ -1,11 +1,11 @@
 //! An eight-wide BVH collapsed from the binary SAH tree, with 8-lane node tests
 //! (AVX2 when the CPU has it, a scalar fallback otherwise) and 8-wide triangle leaves.
 //!
-//! Collapse ([`collapse_greedy`], shared with [`super::bvh4`]; Wald et al. 2008, "Getting
-//! rid of packets"; Embree's BVH8): starting from a binary node's two children, the inner
-//! child of largest surface area is repeatedly replaced by its two children until there are
-//! eight or only leaves remain. A node holds
-//! its eight child boxes in SoA layout (`b[plane][lane]`: min x, y, z, max x, y, z), so one
+//! Collapse: by default SAH-optimal ([`Bvh8::collapse`], dynamic programming, Ylitie et al.
+//! 2017), or greedy ([`Bvh8::collapse_greedy`]; Wald et al. 2008, "Getting rid of packets";
+//! Embree's BVH8): starting from a binary node's two children, the inner child of largest
+//! surface area is repeatedly replaced by its two children until there are eight or only
+//! leaves remain. A node holds its eight child boxes in SoA layout (`b[plane][lane]`: min x, y, z, max x, y, z), so one
 //! [`Lanes8`] operation tests eight boxes; nodes are 256 bytes, 64-byte aligned (four cache
 //! lines, boxes first). Leaves are runs of [`Tri8`] packets in traversal order, tested with
 //! the same [`Lanes8`] backend (one AVX2 test for a leaf of up to eight triangles: on the
@@ -17,21 +17,42 @@
 //! sign); the far ones wait on a stack with their entry distance and are dropped when a
 //! closer hit is known. Any hit: the same test, no ordering, first triangle found wins.
 //!
-//! Robustness is exactly [`super::bvh4`]'s: `(plane − o)·(1/d)` in f32 with the exit distance
-//! and the current closest hit widened by `1 + 2·γ(3)` (Ize 2013), inverse directions clamped
+//! Robustness is [`super::slab`]'s: `(plane − o)·(1/d)` in f32 with the exit distance and
+//! the current closest hit widened by `1 + 2·γ(3)` (Ize 2013), inverse directions clamped
 //! to ±f32::MAX so no NaN arises. Both lane backends do the same IEEE operations in the same
 //! order (no fused multiply-add), so they return bit-identical results.
+//!
+//! Child references ([`leaf_ref`], [`leaf_range`]): an inner node's index, or, with the
+//! [`LEAF`] bit, a run of at most 15 packets (4 bits of count, 27 bits of start).
 
 use super::build::{Box3, BuildNode};
-use super::bvh4::{collapse_greedy, leaf_range, leaf_ref, TravRay, WideNode, SLAB_SCALE, STACK};
 use super::simd::{prefetch_lines, Lanes8};
+use super::slab::{outward, TravRay, SLAB_SCALE};
 use super::triangle::{RayPre, Tri8};
 use super::{Hit32, Ray32};
 
 /// Children per node.
 pub const WIDTH: usize = 8;
-/// High bit of a child reference: a leaf (see [`leaf_ref`]).
-pub use super::bvh4::LEAF;
+
+/// High bit of a child reference: a leaf.
+pub const LEAF: u32 = 1 << 31;
+const COUNT_SHIFT: u32 = 27;
+const START_MASK: u32 = (1 << COUNT_SHIFT) - 1;
+
+/// A leaf reference: `count` packets starting at `start`.
+#[inline]
+pub fn leaf_ref(start: usize, count: usize) -> u32 {
+    debug_assert!(count > 0 && count < 16 && start <= START_MASK as usize);
+    LEAF | ((count as u32) << COUNT_SHIFT) | start as u32
+}
+
+/// The packet range of a leaf reference.
+#[inline(always)]
+pub fn leaf_range(r: u32) -> std::ops::Range<usize> {
+    let start = (r & START_MASK) as usize;
+    let count = ((r & !LEAF) >> COUNT_SHIFT) as usize;
+    start..start + count
+}
 
 /// An eight-wide node: child boxes (SoA) and child references.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,21 +64,19 @@ pub struct Node8 {
     pub child: [u32; WIDTH],
 }
 
-impl WideNode for Node8 {
-    const WIDTH: usize = WIDTH;
-    fn empty() -> Self {
-        Node8::EMPTY
-    }
+impl Node8 {
+    /// Sets lane `lane` to child reference `child` with bounds `bounds`, stored moved
+    /// outward ([`outward`]: so that rays lying in a face plane are never culled).
     fn set(&mut self, lane: usize, child: u32, bounds: &Box3) {
         self.child[lane] = child;
+        let (min, max) = outward(bounds.min.to_array(), bounds.max.to_array());
         for axis in 0..3 {
-            self.b[axis][lane] = bounds.min[axis];
-            self.b[axis + 3][lane] = bounds.max[axis];
+            self.b[axis][lane] = min[axis];
+            self.b[axis + 3][lane] = max[axis];
         }
     }
-}
 
-impl Node8 {
+    /// A node with every lane empty (an inverted box no ray enters).
     const EMPTY: Node8 = Node8 {
         b: [
             [f32::INFINITY; WIDTH],
@@ -313,17 +332,18 @@ impl Bvh8 {
         let plan = Plan::new(root, params);
         let mut b = Bvh8::default();
         let r = match plan.choice[0] {
-            Choice::Leaf => b.leaf(&plan, tri),
+            Choice::Leaf => b.leaf(plan.start, plan.count, tri),
             _ => b.emit_node(&plan, tri),
         };
         b.root = Some(r);
         b
     }
 
-    /// The packets of `plan`'s triangles, as a leaf reference.
-    fn leaf(&mut self, plan: &Plan, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> u32 {
+    /// The packets of triangles `start..start + count` of the leaf order, as a leaf
+    /// reference.
+    fn leaf(&mut self, start: u32, count: u32, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> u32 {
         let first = self.tris.len();
-        let items: Vec<_> = (plan.start as usize..(plan.start + plan.count) as usize)
+        let items: Vec<_> = (start as usize..(start + count) as usize)
             .map(tri)
             .collect();
         for chunk in items.chunks(PACKET as usize) {
@@ -345,27 +365,64 @@ impl Bvh8 {
         self.nodes.push(Node8::EMPTY);
         for (lane, &(sub, as_leaf)) in slots.iter().enumerate() {
             let r = if as_leaf {
-                self.leaf(sub, tri)
+                self.leaf(sub.start, sub.count, tri)
             } else {
                 self.emit_node(sub, tri)
             };
-            let n = &mut self.nodes[idx];
-            n.child[lane] = r;
-            for axis in 0..3 {
-                n.b[axis][lane] = sub.bounds.min[axis];
-                n.b[axis + 3][lane] = sub.bounds.max[axis];
-            }
+            self.nodes[idx].set(lane, r, &sub.bounds);
         }
         idx as u32
     }
 
-    /// Collapses `root` greedily ([`collapse_greedy`], the first sessions' method); `tri(k)`
-    /// gives the k-th triangle of the leaf order and its id.
+    /// Collapses `root` greedily (the first sessions' method; Wald et al. 2008, Embree):
+    /// starting from a binary node's two children, the inner child of largest surface area
+    /// is repeatedly replaced by its two children until there are eight or only leaves
+    /// remain, and every binary leaf becomes a leaf of packets. `tri(k)` gives the k-th
+    /// triangle of the leaf order and its id.
     pub fn collapse_greedy(root: &BuildNode, tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32)) -> Self {
         let mut b = Bvh8::default();
-        let r = collapse_greedy(root, tri, &mut b.nodes, &mut b.tris);
+        let r = b.emit_greedy(root, tri);
         b.root = Some(r);
         b
+    }
+
+    /// The greedy collapse of `node`, appended depth first; returns its reference.
+    fn emit_greedy(
+        &mut self,
+        node: &BuildNode,
+        tri: &dyn Fn(usize) -> ([[f32; 3]; 3], u32),
+    ) -> u32 {
+        match node {
+            BuildNode::Leaf { start, count, .. } => self.leaf(*start, *count, tri),
+            BuildNode::Inner { children, .. } => {
+                let mut kids: Vec<&BuildNode> = vec![&children[0], &children[1]];
+                while kids.len() < WIDTH {
+                    let pick = kids
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, k)| matches!(k, BuildNode::Inner { .. }))
+                        .max_by(|a, b| {
+                            a.1.bounds()
+                                .half_area()
+                                .total_cmp(&b.1.bounds().half_area())
+                        })
+                        .map(|(i, _)| i);
+                    let Some(i) = pick else { break };
+                    let BuildNode::Inner { children: gc, .. } = kids[i] else {
+                        break;
+                    };
+                    kids[i] = &gc[0];
+                    kids.insert(i + 1, &gc[1]);
+                }
+                let idx = self.nodes.len();
+                self.nodes.push(Node8::EMPTY);
+                for (lane, k) in kids.iter().enumerate() {
+                    let r = self.emit_greedy(k, tri);
+                    self.nodes[idx].set(lane, r, &k.bounds());
+                }
+                idx as u32
+            }
+        }
     }
 
     /// Closest hit with lane backend `N` (node and packet tests), reusing `stack`.
@@ -447,6 +504,29 @@ impl Bvh8 {
         }
     }
 
+    /// Closest hits of `rays` into `out` (same length), one ray at a time
+    /// ([`Bvh8::intersect_with`]).
+    #[inline(always)]
+    pub fn intersect_each<N: Lanes8>(
+        &self,
+        rays: &[Ray32],
+        out: &mut [Hit32],
+        stack: &mut Vec<(u32, f32)>,
+    ) {
+        for (r, o) in rays.iter().zip(out.iter_mut()) {
+            *o = self.intersect_with::<N>(r, stack);
+        }
+    }
+
+    /// Any-hit queries of `rays` into `out` (same length), one ray at a time
+    /// ([`Bvh8::occluded_with`]).
+    #[inline(always)]
+    pub fn occluded_each<N: Lanes8>(&self, rays: &[Ray32], out: &mut [bool], stack: &mut Vec<u32>) {
+        for (r, o) in rays.iter().zip(out.iter_mut()) {
+            *o = self.occluded_with::<N>(r, stack);
+        }
+    }
+
     /// Any hit in `(t_min, t_max)` with lane backend `N`, reusing `stack`.
     #[inline(always)]
     pub fn occluded_with<N: Lanes8>(&self, ray: &Ray32, stack: &mut Vec<u32>) -> bool {
@@ -487,7 +567,7 @@ impl Bvh8 {
 
 /// Traversal stack entries: a node adds at most [`WIDTH`] entries and the build bounds
 /// the depth by 40 + 27 levels (see [`super::build`]), so 8 · 67 = 536 always suffice.
-pub const STACK8: usize = STACK * 2;
+pub const STACK8: usize = 640;
 
 /// Rays in flight in the interleaved batch traversals (12 measured 2-10% faster than 8 on
 /// the bunny's incoherent rays once the child ordering became branch-free, and level on
@@ -585,9 +665,17 @@ impl Bvh8 {
     }
 
     /// Loads the next traceable ray of `rays[*next..]` into `f` (rays that cannot be traced
-    /// get [`Hit32::MISS`] in `out` right away). Returns false when none is left.
+    /// get `miss` in `out` right away: [`Hit32::MISS`] or not occluded). Returns false when
+    /// none is left.
     #[inline(always)]
-    fn launch(&self, rays: &[Ray32], next: &mut usize, out: &mut [Hit32], f: &mut Flight) -> bool {
+    fn launch<T: Copy>(
+        &self,
+        rays: &[Ray32],
+        next: &mut usize,
+        out: &mut [T],
+        miss: T,
+        f: &mut Flight,
+    ) -> bool {
         let Some(root) = self.root else {
             return false;
         };
@@ -607,7 +695,7 @@ impl Bvh8 {
                 f.sp = 0;
                 return true;
             }
-            out[i] = Hit32::MISS;
+            out[i] = miss;
         }
         false
     }
@@ -627,7 +715,7 @@ impl Bvh8 {
         let mut fl: [Flight; IN_FLIGHT] = std::array::from_fn(|_| Flight::blank());
         let mut live = 0;
         let mut next = 0;
-        while live < IN_FLIGHT && self.launch(rays, &mut next, out, &mut fl[live]) {
+        while live < IN_FLIGHT && self.launch(rays, &mut next, out, Hit32::MISS, &mut fl[live]) {
             live += 1;
         }
         while live > 0 {
@@ -638,7 +726,7 @@ impl Bvh8 {
                     continue;
                 }
                 out[fl[s].ray] = fl[s].best;
-                if !self.launch(rays, &mut next, out, &mut fl[s]) {
+                if !self.launch(rays, &mut next, out, Hit32::MISS, &mut fl[s]) {
                     // Retire slot s: move the last live flight into it.
                     live -= 1;
                     fl.swap(s, live);
@@ -687,34 +775,14 @@ impl Bvh8 {
     #[inline(always)]
     pub fn occluded_stream<N: Lanes8>(&self, rays: &[Ray32], out: &mut [bool]) {
         assert_eq!(rays.len(), out.len(), "one output per ray");
-        let Some(root) = self.root else {
+        if self.root.is_none() {
             out.fill(false);
             return;
-        };
+        }
         let mut fl: [Flight; IN_FLIGHT] = std::array::from_fn(|_| Flight::blank());
         let mut next = 0;
-        let launch = |next: &mut usize, out: &mut [bool], f: &mut Flight| {
-            while *next < rays.len() {
-                let i = *next;
-                *next += 1;
-                let ray = &rays[i];
-                if let Some(tr) = TravRay::new(ray) {
-                    f.tr = tr;
-                    f.pre_ready = false;
-                    f.dir = ray.dir;
-                    f.t_min = ray.t_min;
-                    f.t_max = ray.t_max;
-                    f.cur = root;
-                    f.ray = i;
-                    f.sp = 0;
-                    return true;
-                }
-                out[i] = false;
-            }
-            false
-        };
         let mut live = 0;
-        while live < IN_FLIGHT && launch(&mut next, out, &mut fl[live]) {
+        while live < IN_FLIGHT && self.launch(rays, &mut next, out, false, &mut fl[live]) {
             live += 1;
         }
         while live > 0 {
@@ -725,7 +793,7 @@ impl Bvh8 {
                     continue;
                 };
                 out[fl[s].ray] = occ;
-                if !launch(&mut next, out, &mut fl[s]) {
+                if !self.launch(rays, &mut next, out, false, &mut fl[s]) {
                     live -= 1;
                     fl.swap(s, live);
                 }

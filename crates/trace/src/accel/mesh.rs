@@ -11,8 +11,7 @@
 
 use super::binary::BinaryBvh;
 use super::build::{build, tree_stats, Box3, BuildParams, PrimRef, TreeStats};
-use super::bvh4::{leaf_range, LEAF};
-use super::bvh8::{Bvh8, CollapseParams, STACK8 as STACK, WIDTH};
+use super::bvh8::{leaf_range, Bvh8, CollapseParams, LEAF, STACK8 as STACK, WIDTH};
 use super::simd::{intersect8, intersect8_stream, occluded8, occluded8_stream, Scalar8};
 use super::{Hit32, Ray32};
 use glam::Vec3A;

@@ -2,9 +2,10 @@
 //!
 //! - [`build`]: binned SAH construction of a binary tree (parallel, deterministic).
 //! - [`binary`]: the flattened binary BVH, traversed nearer child first by direction sign.
-//! - [`bvh4`]: a four-wide BVH collapsed from it, with 4-lane SIMD node tests ([`simd`]).
-//! - [`bvh8`]: the eight-wide BVH the queries use, AVX2 node and triangle tests when
-//!   available ([`simd`]).
+//! - [`slab`]: the robust slab test's per-ray constants (Ize 2013), shared by both BVHs.
+//! - [`bvh8`]: the eight-wide BVH the queries use, collapsed from the binary tree, with
+//!   8-lane node and triangle-packet tests: AVX2 when available, a scalar fallback
+//!   otherwise ([`simd`]).
 //! - [`triangle`]: watertight ray/triangle intersection (Woop, Benthin, Wald 2013).
 //! - [`mesh`]: [`Accel`], the triangle-mesh query engine with the batch API.
 //! - [`shapes`]: a BVH over analytic [`crate::Shape`]s (planes kept aside), for scenes.
@@ -16,11 +17,11 @@
 
 pub mod binary;
 pub mod build;
-pub mod bvh4;
 pub mod bvh8;
 pub mod mesh;
 pub mod shapes;
 pub mod simd;
+pub mod slab;
 pub mod triangle;
 
 pub use build::{BuildParams, TreeStats};

@@ -1,10 +1,8 @@
-//! Lane arithmetic behind two traits, with a fast backend and a scalar reference each:
-//! - [`Lanes`] (four f32 lanes, triangle packets): [`glam::Vec4`] (SSE2 on x86_64, NEON on
-//!   aarch64) and [`Scalar4`] (plain `[f32; 4]` loops);
-//! - [`Lanes8`] (eight f32 lanes, BVH8 node tests and [`super::triangle::Tri8`] leaves): a
-//!   private AVX2 backend on x86_64 CPUs
-//!   that have it (runtime-detected with `is_x86_feature_detected!`) and [`Scalar8`]
-//!   (plain `[f32; 8]` loops) everywhere else.
+//! Eight-lane f32 arithmetic behind one trait, [`Lanes8`] (the BVH8's node tests and its
+//! [`super::triangle::Tri8`] leaves), with two backends: a private AVX2 one on x86_64 CPUs
+//! that have it (runtime-detected with `is_x86_feature_detected!`) and the scalar fallback
+//! [`Scalar8`] (plain `[f32; 8]` loops, which the compiler may vectorize with the
+//! baseline SSE2 or NEON) everywhere else.
 //!
 //! The batch entry points exist at three levels ([`Isa`]): the scalar fallback, the AVX2
 //! kernels, and the very same AVX2 kernels compiled with AVX-512 (F, VL, BW, DQ) enabled.
@@ -12,7 +10,7 @@
 //! encoding: 32 vector registers instead of 16 (fewer spills of the per-ray constants) and
 //! compares into mask registers. [`Isa::current`] picks the best level the CPU has.
 //!
-//! Every traversal and leaf kernel is generic over these traits, so all backends run the
+//! Every traversal and leaf kernel is generic over this trait, so all backends run the
 //! very same algorithm; tests assert bit-identical results (`Accel::intersect1` against
 //! `Accel::intersect1_scalar`, and every level against the scalar reference in
 //! `bvh8::tests`). All operations are IEEE single precision without fused multiply-add,
@@ -30,176 +28,8 @@
 
 use super::bvh8::Bvh8;
 use super::{Hit32, Ray32};
-use glam::Vec4;
 
-/// Four f32 lanes.
-pub trait Lanes: Copy {
-    /// All lanes `x`.
-    fn splat(x: f32) -> Self;
-    /// From an array.
-    fn load(a: &[f32; 4]) -> Self;
-    /// To an array.
-    fn store(self) -> [f32; 4];
-    /// Lane-wise sum.
-    fn add(self, o: Self) -> Self;
-    /// Lane-wise difference.
-    fn sub(self, o: Self) -> Self;
-    /// Lane-wise product.
-    fn mul(self, o: Self) -> Self;
-    /// Lane-wise quotient.
-    fn div(self, o: Self) -> Self;
-    /// Lane-wise minimum (inputs never NaN).
-    fn min(self, o: Self) -> Self;
-    /// Lane-wise maximum (inputs never NaN).
-    fn max(self, o: Self) -> Self;
-    /// Bit `i` set when lane `i` has `self < o`.
-    fn lt(self, o: Self) -> u32;
-    /// Bit `i` set when lane `i` has `self <= o`.
-    fn le(self, o: Self) -> u32;
-    /// Bit `i` set when lane `i` has `self == o`.
-    fn eq(self, o: Self) -> u32;
-    /// Negates the lanes whose bit is set in `mask`.
-    fn mul_sign(self, mask: u32) -> Self {
-        let a = self.store();
-        let mut r = a;
-        for i in 0..4 {
-            if mask & (1 << i) != 0 {
-                r[i] = -a[i];
-            }
-        }
-        Self::load(&r)
-    }
-}
-
-impl Lanes for Vec4 {
-    #[inline(always)]
-    fn splat(x: f32) -> Self {
-        Vec4::splat(x)
-    }
-    #[inline(always)]
-    fn load(a: &[f32; 4]) -> Self {
-        Vec4::from_array(*a)
-    }
-    #[inline(always)]
-    fn store(self) -> [f32; 4] {
-        self.to_array()
-    }
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        self + o
-    }
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        self - o
-    }
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        self * o
-    }
-    #[inline(always)]
-    fn div(self, o: Self) -> Self {
-        self / o
-    }
-    #[inline(always)]
-    fn min(self, o: Self) -> Self {
-        Vec4::min(self, o)
-    }
-    #[inline(always)]
-    fn max(self, o: Self) -> Self {
-        Vec4::max(self, o)
-    }
-    #[inline(always)]
-    fn lt(self, o: Self) -> u32 {
-        self.cmplt(o).bitmask()
-    }
-    #[inline(always)]
-    fn le(self, o: Self) -> u32 {
-        self.cmple(o).bitmask()
-    }
-    #[inline(always)]
-    fn eq(self, o: Self) -> u32 {
-        self.cmpeq(o).bitmask()
-    }
-    #[inline(always)]
-    fn mul_sign(self, mask: u32) -> Self {
-        const SIGNS: [Vec4; 16] = {
-            let mut t = [Vec4::ONE; 16];
-            let mut m = 0;
-            while m < 16 {
-                t[m] = Vec4::new(
-                    if m & 1 != 0 { -1.0 } else { 1.0 },
-                    if m & 2 != 0 { -1.0 } else { 1.0 },
-                    if m & 4 != 0 { -1.0 } else { 1.0 },
-                    if m & 8 != 0 { -1.0 } else { 1.0 },
-                );
-                m += 1;
-            }
-            t
-        };
-        self * SIGNS[(mask & 15) as usize]
-    }
-}
-
-/// The scalar reference backend.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Scalar4(pub [f32; 4]);
-
-impl Scalar4 {
-    #[inline(always)]
-    fn zip(self, o: Self, f: impl Fn(f32, f32) -> f32) -> Self {
-        Scalar4([
-            f(self.0[0], o.0[0]),
-            f(self.0[1], o.0[1]),
-            f(self.0[2], o.0[2]),
-            f(self.0[3], o.0[3]),
-        ])
-    }
-    #[inline(always)]
-    fn mask(self, o: Self, f: impl Fn(f32, f32) -> bool) -> u32 {
-        (0..4).fold(0, |m, i| m | (u32::from(f(self.0[i], o.0[i])) << i))
-    }
-}
-
-impl Lanes for Scalar4 {
-    fn splat(x: f32) -> Self {
-        Scalar4([x; 4])
-    }
-    fn load(a: &[f32; 4]) -> Self {
-        Scalar4(*a)
-    }
-    fn store(self) -> [f32; 4] {
-        self.0
-    }
-    fn add(self, o: Self) -> Self {
-        self.zip(o, |a, b| a + b)
-    }
-    fn sub(self, o: Self) -> Self {
-        self.zip(o, |a, b| a - b)
-    }
-    fn mul(self, o: Self) -> Self {
-        self.zip(o, |a, b| a * b)
-    }
-    fn div(self, o: Self) -> Self {
-        self.zip(o, |a, b| a / b)
-    }
-    fn min(self, o: Self) -> Self {
-        self.zip(o, |a, b| if a < b { a } else { b })
-    }
-    fn max(self, o: Self) -> Self {
-        self.zip(o, |a, b| if a > b { a } else { b })
-    }
-    fn lt(self, o: Self) -> u32 {
-        self.mask(o, |a, b| a < b)
-    }
-    fn le(self, o: Self) -> u32 {
-        self.mask(o, |a, b| a <= b)
-    }
-    fn eq(self, o: Self) -> u32 {
-        self.mask(o, |a, b| a == b)
-    }
-}
-
-/// Eight f32 lanes (the node test's operations only).
+/// Eight f32 lanes: the operations of the node test and the triangle-packet kernel.
 pub trait Lanes8: Copy {
     /// All lanes `x`.
     fn splat(x: f32) -> Self;
@@ -383,70 +213,35 @@ mod avx {
         }
     }
 
+    /// One batch entry point: the `Bvh8` method `$name` over the AVX2 lanes, compiled with
+    /// the target features `$feat` (callable only on a CPU that has them).
+    macro_rules! entry_point {
+        ($feat:literal, $name:ident($($arg:ident: $ty:ty),*)) => {
+            #[doc = concat!("[`Bvh8::", stringify!($name), "`] over the AVX2 lanes.")]
+            ///
+            /// # Safety
+            /// The CPU must support the module's target features.
+            #[target_feature(enable = $feat)]
+            pub(in super::super) unsafe fn $name(bvh: &Bvh8, $($arg: $ty),*) {
+                bvh.$name::<Avx8>($($arg),*)
+            }
+        };
+    }
+
     /// The batch entry points, compiled once per instruction set: `$feat` is the
     /// `target_feature` list, and the functions may only be called on a CPU that has it.
     macro_rules! entry_points {
         ($m:ident, $feat:literal) => {
             pub(super) mod $m {
                 use super::{Avx8, Bvh8, Hit32, Ray32};
-
-                /// Closest hits, one ray at a time.
-                ///
-                /// # Safety
-                /// The CPU must support the module's target features.
-                #[target_feature(enable = $feat)]
-                pub(in super::super) unsafe fn intersect(
-                    bvh: &Bvh8,
-                    rays: &[Ray32],
-                    out: &mut [Hit32],
-                    stack: &mut Vec<(u32, f32)>,
-                ) {
-                    for (r, o) in rays.iter().zip(out.iter_mut()) {
-                        *o = bvh.intersect_with::<Avx8>(r, stack);
-                    }
-                }
-
-                /// Closest hits of a batch, several rays in flight.
-                ///
-                /// # Safety
-                /// The CPU must support the module's target features.
-                #[target_feature(enable = $feat)]
-                pub(in super::super) unsafe fn intersect_stream(
-                    bvh: &Bvh8,
-                    rays: &[Ray32],
-                    out: &mut [Hit32],
-                ) {
-                    bvh.intersect_stream::<Avx8>(rays, out);
-                }
-
-                /// Any-hit queries, one ray at a time.
-                ///
-                /// # Safety
-                /// The CPU must support the module's target features.
-                #[target_feature(enable = $feat)]
-                pub(in super::super) unsafe fn occluded(
-                    bvh: &Bvh8,
-                    rays: &[Ray32],
-                    out: &mut [bool],
-                    stack: &mut Vec<u32>,
-                ) {
-                    for (r, o) in rays.iter().zip(out.iter_mut()) {
-                        *o = bvh.occluded_with::<Avx8>(r, stack);
-                    }
-                }
-
-                /// Any-hit queries of a batch, several rays in flight.
-                ///
-                /// # Safety
-                /// The CPU must support the module's target features.
-                #[target_feature(enable = $feat)]
-                pub(in super::super) unsafe fn occluded_stream(
-                    bvh: &Bvh8,
-                    rays: &[Ray32],
-                    out: &mut [bool],
-                ) {
-                    bvh.occluded_stream::<Avx8>(rays, out);
-                }
+                entry_point!($feat, intersect_each(
+                    rays: &[Ray32], out: &mut [Hit32], stack: &mut Vec<(u32, f32)>
+                ));
+                entry_point!($feat, intersect_stream(rays: &[Ray32], out: &mut [Hit32]));
+                entry_point!($feat, occluded_each(
+                    rays: &[Ray32], out: &mut [bool], stack: &mut Vec<u32>
+                ));
+                entry_point!($feat, occluded_stream(rays: &[Ray32], out: &mut [bool]));
             }
         };
     }
@@ -538,6 +333,21 @@ pub fn has_avx2() -> bool {
     Isa::current() >= Isa::Avx2
 }
 
+/// Runs the `Bvh8` method `$name` with the lane backend of `$isa` (or the best level below
+/// it this CPU has): the AVX-512 or AVX2 entry point, else the [`Scalar8`] fallback.
+macro_rules! dispatch {
+    ($isa:expr, $bvh:expr, $name:ident($($arg:expr),*)) => {
+        match $isa.usable() {
+            // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => unsafe { avx::avx512::$name($bvh, $($arg),*) },
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => unsafe { avx::avx2::$name($bvh, $($arg),*) },
+            _ => $bvh.$name::<Scalar8>($($arg),*),
+        }
+    };
+}
+
 /// Closest hits of `rays` into `out` (same length), one ray at a time, with the fastest
 /// node and triangle-packet backend the CPU supports ([`Isa::current`]).
 #[inline]
@@ -553,18 +363,7 @@ pub fn intersect8_isa(
     out: &mut [Hit32],
     stack: &mut Vec<(u32, f32)>,
 ) {
-    match isa.usable() {
-        // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { avx::avx512::intersect(bvh, rays, out, stack) },
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { avx::avx2::intersect(bvh, rays, out, stack) },
-        _ => {
-            for (r, o) in rays.iter().zip(out.iter_mut()) {
-                *o = bvh.intersect_with::<Scalar8>(r, stack);
-            }
-        }
-    }
+    dispatch!(isa, bvh, intersect_each(rays, out, stack))
 }
 
 /// Any-hit queries of `rays` into `out`, one ray at a time (see [`intersect8`]).
@@ -575,18 +374,7 @@ pub fn occluded8(bvh: &Bvh8, rays: &[Ray32], out: &mut [bool], stack: &mut Vec<u
 
 /// [`occluded8`] with the backend `isa` (or the best one below it this CPU has).
 pub fn occluded8_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [bool], stack: &mut Vec<u32>) {
-    match isa.usable() {
-        // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { avx::avx512::occluded(bvh, rays, out, stack) },
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { avx::avx2::occluded(bvh, rays, out, stack) },
-        _ => {
-            for (r, o) in rays.iter().zip(out.iter_mut()) {
-                *o = bvh.occluded_with::<Scalar8>(r, stack);
-            }
-        }
-    }
+    dispatch!(isa, bvh, occluded_each(rays, out, stack))
 }
 
 /// Hints the CPU to start loading `lines` cache lines from `p` into L1. Any address is
@@ -618,14 +406,7 @@ pub fn intersect8_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32]) {
 
 /// [`intersect8_stream`] with the backend `isa` (or the best one below it this CPU has).
 pub fn intersect8_stream_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [Hit32]) {
-    match isa.usable() {
-        // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { avx::avx512::intersect_stream(bvh, rays, out) },
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { avx::avx2::intersect_stream(bvh, rays, out) },
-        _ => bvh.intersect_stream::<Scalar8>(rays, out),
-    }
+    dispatch!(isa, bvh, intersect_stream(rays, out))
 }
 
 /// Any-hit queries of a batch, several rays interleaved (see [`intersect8_stream`]).
@@ -636,14 +417,7 @@ pub fn occluded8_stream(bvh: &Bvh8, rays: &[Ray32], out: &mut [bool]) {
 
 /// [`occluded8_stream`] with the backend `isa` (or the best one below it this CPU has).
 pub fn occluded8_stream_isa(isa: Isa, bvh: &Bvh8, rays: &[Ray32], out: &mut [bool]) {
-    match isa.usable() {
-        // SAFETY (both arms): `usable` only returns a level the CPU was detected to have.
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { avx::avx512::occluded_stream(bvh, rays, out) },
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { avx::avx2::occluded_stream(bvh, rays, out) },
-        _ => bvh.occluded_stream::<Scalar8>(rays, out),
-    }
+    dispatch!(isa, bvh, occluded_stream(rays, out))
 }
 
 #[cfg(test)]

@@ -8,12 +8,17 @@
 //! triangles. When an edge function is exactly 0 in f32 it is recomputed in f64, where the
 //! products of f32 values are exact, so its sign is the exact sign (Woop et al. §3.3).
 //!
-//! The same arithmetic runs four triangles at a time in [`Tri4::intersect`] (generic over
-//! [`Lanes`]); lanes needing the f64 fallback go through the scalar [`intersect_triangle`].
-//! [`Tri8`] is the same test eight triangles at a time over [`Lanes8`] (AVX2), for the
-//! eight-wide BVH's leaves. Barycentrics follow Embree: the hit is `(1−u−v)·a + u·b + v·c`.
+//! The same arithmetic runs eight triangles at a time in [`Tri8::intersect`] (generic over
+//! [`Lanes8`]: AVX2 or the scalar fallback), for the eight-wide BVH's leaves; lanes needing
+//! the f64 fallback go through the scalar [`intersect_triangle`]. Every lane's result is
+//! the scalar kernel's, bit for bit (same IEEE operations in the same order, no FMA).
+//! Barycentrics follow Embree: the hit is `(1−u−v)·a + u·b + v·c`.
+//!
+//! A hit's `t` is raised to the ray's entry into the triangle's own bounding box
+//! ([`RayPre::hit_t`]), so it is never before any BVH box holding the triangle.
 
-use super::simd::{Lanes, Lanes8};
+use super::simd::Lanes8;
+use super::slab::inv_dir_clamped;
 
 /// Per-ray constants of the watertight test.
 #[derive(Debug, Clone, Copy)]
@@ -27,7 +32,7 @@ pub struct RayPre {
     /// Shear `(dir[kx]/dir[kz], dir[ky]/dir[kz], 1/dir[kz])`.
     pub s: [f32; 3],
     /// `1/dir`, clamped to ±`f32::MAX` exactly as the BVH's slab test clamps it
-    /// ([`super::bvh4::TravRay`]), for [`RayPre::box_entry`].
+    /// ([`super::slab::TravRay`]), for [`RayPre::box_entry`].
     pub idir: [f32; 3],
 }
 
@@ -37,10 +42,7 @@ impl RayPre {
     pub fn new(org: [f32; 3], dir: [f32; 3]) -> Self {
         let [dx, dy, dz] = dir;
         // The slab test's clamp (`TravRay::new`), for `box_entry`.
-        let idir = (glam::Vec3A::ONE / glam::Vec3A::new(dx, dy, dz))
-            .max(glam::Vec3A::splat(-f32::MAX))
-            .min(glam::Vec3A::splat(f32::MAX))
-            .to_array();
+        let idir = inv_dir_clamped(dir);
         // Component by component (no array maps): keeps the per-ray setup in registers.
         let (ax, ay, az) = (dx.abs(), dy.abs(), dz.abs());
         let kz = if ax >= ay && ax >= az {
@@ -132,6 +134,13 @@ pub struct TriHit {
 }
 
 /// Edge functions `(U, V, W)` from projected vertices, f64 when any is zero in f32.
+///
+/// Their signs are exact for the projected vertices: an f32 difference of two rounded
+/// products has the exact difference's sign or is 0 (rounding is monotone), and a 0 is
+/// recomputed in f64, where the products are exact. The f64 value is returned in f32 with
+/// its sign kept: one below half the least subnormal (`2⁻¹⁵⁰`, an edge function of
+/// coordinates around 1e-23 and below) would round to 0, which the hit test reads as "on
+/// the edge" (a hit where the exact sign says miss), so it becomes ±`2⁻¹⁴⁹` instead.
 #[inline(always)]
 fn edges(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> (f32, f32, f32) {
     let mut u = c[0] * b[1] - c[1] * b[0];
@@ -140,11 +149,23 @@ fn edges(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> (f32, f32, f32) {
     if u == 0.0 || v == 0.0 || w == 0.0 {
         let d = |p: [f32; 3]| [f64::from(p[0]), f64::from(p[1])];
         let (a, b, c) = (d(a), d(b), d(c));
-        u = (c[0] * b[1] - c[1] * b[0]) as f32;
-        v = (a[0] * c[1] - a[1] * c[0]) as f32;
-        w = (b[0] * a[1] - b[1] * a[0]) as f32;
+        u = to_f32_signed(c[0] * b[1] - c[1] * b[0]);
+        v = to_f32_signed(a[0] * c[1] - a[1] * c[0]);
+        w = to_f32_signed(b[0] * a[1] - b[1] * a[0]);
     }
     (u, v, w)
+}
+
+/// `x` rounded to f32, except that a non-zero `x` never becomes 0: it keeps its sign as the
+/// least subnormal `±2⁻¹⁴⁹`.
+#[inline]
+fn to_f32_signed(x: f64) -> f32 {
+    let y = x as f32;
+    if y == 0.0 && x != 0.0 {
+        f32::from_bits(1).copysign(y)
+    } else {
+        y
+    }
 }
 
 /// The watertight test of one triangle: the hit with `t_min < t < t_max`, if any.
@@ -184,185 +205,10 @@ pub fn intersect_triangle(
     })
 }
 
-/// Up to `N` triangles in SoA layout (`v[vertex][axis][lane]`) and their ids; unused lanes
-/// repeat triangle 0 with id `u32::MAX` (the packets' rule for unused lanes).
-fn pack_lanes<const N: usize>(tris: &[([[f32; 3]; 3], u32)]) -> ([[[f32; N]; 3]; 3], [u32; N]) {
-    debug_assert!(!tris.is_empty() && tris.len() <= N);
-    let mut v = [[[0.0; N]; 3]; 3];
-    let mut ids = [u32::MAX; N];
-    for lane in 0..N {
-        let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
-        for (vi, p) in tri.iter().enumerate() {
-            for (axis, &c) in p.iter().enumerate() {
-                v[vi][axis][lane] = c;
-            }
-        }
-        ids[lane] = prim;
-    }
-    (v, ids)
-}
-
-/// Vertex `vi` of lane `lane` of an SoA packet.
-#[inline]
-fn lane_vertex<const N: usize>(v: &[[[f32; N]; 3]; 3], lane: usize, vi: usize) -> [f32; 3] {
-    [v[vi][0][lane], v[vi][1][lane], v[vi][2][lane]]
-}
-
-/// Four triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids.
-/// Unused lanes repeat lane 0 and carry `prim = u32::MAX`: they compute exactly lane 0's
-/// result, and lane 0 wins ties (lanes are scanned in order with a strict `<`), so they never
-/// change a result and need no mask (keeping a packet at 160 bytes, five 32-byte lines).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(32))]
-pub struct Tri4 {
-    /// Vertex coordinates.
-    pub v: [[[f32; 4]; 3]; 3],
-    /// Primitive ids (`u32::MAX` in unused lanes).
-    pub prim: [u32; 4],
-}
-
-impl Tri4 {
-    /// Packs up to four triangles.
-    pub fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
-        let (v, prim) = pack_lanes(tris);
-        Tri4 { v, prim }
-    }
-
-    /// Vertex `vi` of lane `lane`.
-    #[inline]
-    pub fn vertex(&self, lane: usize, vi: usize) -> [f32; 3] {
-        lane_vertex(&self.v, lane, vi)
-    }
-
-    /// Bit mask of lanes hit with `t_min < t < t_max`, and the lanes' `t, u, v`.
-    #[inline(always)]
-    pub fn intersect<L: Lanes>(
-        &self,
-        pre: &RayPre,
-        t_min: f32,
-        t_max: f32,
-    ) -> (u32, [f32; 4], [f32; 4], [f32; 4]) {
-        let [kx, ky, kz] = pre.k;
-        let (ox, oy, oz) = (
-            L::splat(pre.ok[0]),
-            L::splat(pre.ok[1]),
-            L::splat(pre.ok[2]),
-        );
-        let (sx, sy, sz) = (L::splat(pre.s[0]), L::splat(pre.s[1]), L::splat(pre.s[2]));
-        let proj = |vi: usize| {
-            let z = L::load(&self.v[vi][kz]).sub(oz);
-            (
-                L::load(&self.v[vi][kx]).sub(ox).sub(sx.mul(z)),
-                L::load(&self.v[vi][ky]).sub(oy).sub(sy.mul(z)),
-                z,
-            )
-        };
-        let (ax, ay, az) = proj(0);
-        let (bx, by, bz) = proj(1);
-        let (cx, cy, cz) = proj(2);
-        let u = cx.mul(by).sub(cy.mul(bx));
-        let v = ax.mul(cy).sub(ay.mul(cx));
-        let w = bx.mul(ay).sub(by.mul(ax));
-        let zero = L::splat(0.0);
-        let needs_f64 = u.eq(zero) | v.eq(zero) | w.eq(zero);
-        let neg = u.lt(zero) | v.lt(zero) | w.lt(zero);
-        let pos = zero.lt(u) | zero.lt(v) | zero.lt(w);
-        let det = u.add(v).add(w);
-        let tt = u
-            .mul(sz.mul(az))
-            .add(v.mul(sz.mul(bz)))
-            .add(w.mul(sz.mul(cz)));
-        // A division-free prefilter for t = tt/det in (t_min, t_max) (Woop et al. 2013,
-        // listing 1: det's sign folded into tt), widened by 1e-6 relative so that it never
-        // rejects what the exact test below (the scalar kernel's) accepts.
-        let det_neg = det.lt(zero);
-        let (tt_s, det_s) = (tt.mul_sign(det_neg), det.mul_sign(det_neg));
-        let t_lo = L::splat(t_min - t_min.abs() * 1e-6);
-        let t_hi = L::splat(t_max + t_max.abs() * 1e-6);
-        let in_range = det_s.mul(t_lo).le(tt_s) & tt_s.le(det_s.mul(t_hi));
-        let mut mask = !(neg & pos) & !det.eq(zero) & in_range & !needs_f64 & 15;
-        let (mut ts, mut us, mut vs) = ([0f32; 4], [0f32; 4], [0f32; 4]);
-        if mask != 0 {
-            // `RayPre::box_entry` of every lane at once.
-            let d = |axis: usize| {
-                let (a, b, c) = (
-                    L::load(&self.v[0][axis]),
-                    L::load(&self.v[1][axis]),
-                    L::load(&self.v[2][axis]),
-                );
-                let near = if pre.idir[axis] < 0.0 {
-                    a.max(b).max(c)
-                } else {
-                    a.min(b).min(c)
-                };
-                near.sub(L::splat(pre.org[axis]))
-                    .mul(L::splat(pre.idir[axis]))
-            };
-            let e = d(2).max(d(1).max(d(0))).store();
-            let (tt, det, v, w) = (tt.store(), det.store(), v.store(), w.store());
-            let mut m = mask;
-            while m != 0 {
-                let i = m.trailing_zeros() as usize;
-                m &= m - 1;
-                let t = tt[i] / det[i];
-                // Division may round onto the bounds; keep the open interval exact (on the
-                // kernel's own t, then on the raised one, as `intersect_triangle` does).
-                let t = if t > t_min && t < t_max {
-                    if t < e[i] {
-                        e[i]
-                    } else {
-                        t
-                    }
-                } else {
-                    t_max
-                };
-                if t < t_max {
-                    (ts[i], us[i], vs[i]) = (t, v[i] / det[i], w[i] / det[i]);
-                } else {
-                    mask &= !(1 << i);
-                }
-            }
-        }
-        if needs_f64 != 0 {
-            for lane in 0..4 {
-                if needs_f64 & (1 << lane) != 0 {
-                    let hit = intersect_triangle(
-                        pre,
-                        self.vertex(lane, 0),
-                        self.vertex(lane, 1),
-                        self.vertex(lane, 2),
-                        t_min,
-                        t_max,
-                    );
-                    if let Some(h) = hit {
-                        mask |= 1 << lane;
-                        (ts[lane], us[lane], vs[lane]) = (h.t, h.u, h.v);
-                    }
-                }
-            }
-        }
-        (mask, ts, us, vs)
-    }
-}
-
-/// A packet of triangles as the wide BVHs' leaves store them.
-pub trait TriPacket: Sized {
-    /// Triangles per packet.
-    const LANES: usize;
-    /// Packs `1..=LANES` triangles with their ids.
-    fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self;
-}
-
-impl TriPacket for Tri4 {
-    const LANES: usize = 4;
-    fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
-        Tri4::pack(tris)
-    }
-}
-
-/// Eight triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids: the
-/// eight-lane form of [`Tri4`] (320 bytes, exactly five 64-byte cache lines), with the same
-/// rule for unused lanes (they repeat lane 0, carry `prim = u32::MAX` and lose ties to lane 0).
+/// Eight triangles in SoA layout (`v[vertex][axis][lane]`), with their primitive ids
+/// (320 bytes, exactly five 64-byte cache lines). Unused lanes repeat lane 0 and carry
+/// `prim = u32::MAX`: they compute exactly lane 0's result, and lane 0 wins ties (lanes are
+/// scanned in order with a strict `<`), so they never change a result and need no mask.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C, align(64))]
 pub struct Tri8 {
@@ -372,29 +218,39 @@ pub struct Tri8 {
     pub prim: [u32; 8],
 }
 
-impl TriPacket for Tri8 {
-    const LANES: usize = 8;
-    fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
-        Tri8::pack(tris)
-    }
-}
-
 impl Tri8 {
-    /// Packs up to eight triangles.
+    /// Packs one to eight triangles with their ids.
     pub fn pack(tris: &[([[f32; 3]; 3], u32)]) -> Self {
-        let (v, prim) = pack_lanes(tris);
-        Tri8 { v, prim }
+        debug_assert!(!tris.is_empty() && tris.len() <= 8);
+        let mut p = Tri8 {
+            v: [[[0.0; 8]; 3]; 3],
+            prim: [u32::MAX; 8],
+        };
+        for lane in 0..8 {
+            let (tri, prim) = tris.get(lane).copied().unwrap_or((tris[0].0, u32::MAX));
+            for (vi, q) in tri.iter().enumerate() {
+                for (axis, &c) in q.iter().enumerate() {
+                    p.v[vi][axis][lane] = c;
+                }
+            }
+            p.prim[lane] = prim;
+        }
+        p
     }
 
     /// Vertex `vi` of lane `lane`.
     #[inline]
     pub fn vertex(&self, lane: usize, vi: usize) -> [f32; 3] {
-        lane_vertex(&self.v, lane, vi)
+        [
+            self.v[vi][0][lane],
+            self.v[vi][1][lane],
+            self.v[vi][2][lane],
+        ]
     }
 
-    /// Bit mask of lanes hit with `t_min < t < t_max`, and the lanes' `t, u, v`: exactly
-    /// [`Tri4::intersect`]'s operations, eight lanes wide, so every lane's result is the
-    /// scalar kernel's [`intersect_triangle`] (tested).
+    /// Bit mask of lanes hit with `t_min < t < t_max`, and the lanes' `t, u, v`: the
+    /// operations of [`intersect_triangle`] eight lanes wide, so every lane's result is the
+    /// scalar kernel's (tested).
     #[inline(always)]
     pub fn intersect<N: Lanes8>(
         &self,
@@ -431,9 +287,11 @@ impl Tri8 {
             .mul(sz.mul(za))
             .add(v.mul(sz.mul(zb)))
             .add(w.mul(sz.mul(zc)));
-        // The division-free prefilter of `Tri4::intersect`, det's sign folded into tt by
-        // flipping sign bits (the same as negating where det < 0, except at det = −0, which
-        // is rejected anyway).
+        // A division-free prefilter for t = tt/det in (t_min, t_max) (Woop et al. 2013,
+        // listing 1: det's sign folded into tt, here by flipping sign bits, the same as
+        // negating where det < 0 except at det = −0, which is rejected anyway), widened by
+        // 1e-6 relative so that it never rejects what the exact test below (the scalar
+        // kernel's) accepts.
         let (tt_s, det_s) = (tt.xor_sign(det), det.xor_sign(det));
         let t_lo = N::splat(t_min - t_min.abs() * 1e-6);
         let t_hi = N::splat(t_max + t_max.abs() * 1e-6);

@@ -163,9 +163,12 @@ impl ShapeBvh {
         for k in 0..3 {
             let t_near = (n.planes[near[k]][k] - o[k]) * inv[k];
             let t_far = (n.planes[1 - near[k]][k] - o[k]) * inv[k];
-            lo = lo.max(t_near);
+            // `max`/`min` that keep `lo`/`hi` when the new value is NaN, as `f64::max` and
+            // `f64::min` do, written as one compare each (a single `maxsd`/`minsd`).
+            lo = if t_near > lo { t_near } else { lo };
             // widen the exit by the slab arithmetic's rounding (Ize 2013: 1 + 2γ3)
-            hi = hi.min(t_far * (1.0 + 2.0 * GAMMA3_F64));
+            let t_far = t_far * (1.0 + 2.0 * GAMMA3_F64);
+            hi = if t_far < hi { t_far } else { hi };
         }
         lo <= hi
     }

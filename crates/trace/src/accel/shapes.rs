@@ -144,7 +144,8 @@ impl ShapeBvh {
     }
 
     /// True when the ray's segment `[t_min, t_max]` meets node `n`'s box. `near` holds, per
-    /// axis, 0 when the direction's sign bit is clear (enter through `min`) and 1 otherwise.
+    /// axis, false when the direction's sign bit is clear (enter through `min`) and true
+    /// otherwise.
     ///
     /// Branch-free Williams et al. (2005) slab test: with the planes chosen by the sign of
     /// the direction, the entry distance is never larger than the exit one. An origin on a
@@ -155,14 +156,15 @@ impl ShapeBvh {
         n: &ShapeNode,
         o: [f64; 3],
         inv: [f64; 3],
-        near: [usize; 3],
+        near: [bool; 3],
         t_min: f64,
         t_max: f64,
     ) -> bool {
         let (mut lo, mut hi) = (t_min, t_max);
         for k in 0..3 {
-            let t_near = (n.planes[near[k]][k] - o[k]) * inv[k];
-            let t_far = (n.planes[1 - near[k]][k] - o[k]) * inv[k];
+            // `bool as usize` is 0 or 1, so neither index needs a bounds check.
+            let t_near = (n.planes[near[k] as usize][k] - o[k]) * inv[k];
+            let t_far = (n.planes[!near[k] as usize][k] - o[k]) * inv[k];
             // `max`/`min` that keep `lo`/`hi` when the new value is NaN, as `f64::max` and
             // `f64::min` do, written as one compare each (a single `maxsd`/`minsd`).
             lo = if t_near > lo { t_near } else { lo };
@@ -208,7 +210,7 @@ impl ShapeBvh {
         let o = ray.origin.to_array();
         let d = ray.dir.to_array();
         let inv = d.map(|x| 1.0 / x);
-        let near = inv.map(|x| usize::from(x.is_sign_negative()));
+        let near = inv.map(|x| x.is_sign_negative());
         let mut limit = t_max;
         let mut stack = [0u32; N];
         let mut sp = 0;

@@ -81,7 +81,10 @@
 use std::fmt::Debug;
 use std::ops::{Add, BitAnd, Shr, Sub};
 
-use super::edge_table::{div_ceil, div_ceil_i128, Edge, EdgeTable, SnappedPoint, NIL, SUBPIXEL};
+use super::edge_table::{
+    ceil_div_rem, div_ceil, div_ceil_i128, floor_div_rem, Edge, EdgeTable, SnappedPoint, NIL,
+    SUBPIXEL,
+};
 use super::FillRule;
 use crate::{RasterError, Rect, Span};
 
@@ -432,6 +435,17 @@ impl<L: Lane> ActiveEdgeList<L> {
         }
     }
 
+    /// The slots `0..=last` of the list's arrays (`last` below their lengths), cut once:
+    /// an index `i <= last` into them needs no bounds check (`i / 4 <= last / 4`).
+    #[inline(always)]
+    fn slots_to(&mut self, last: usize) -> Slots<'_, L> {
+        Slots {
+            q: &mut self.q[..=last],
+            g: &mut self.g[..=last / GROUP],
+            meta: &mut self.meta[..=last],
+        }
+    }
+
     /// Queues an edge to be merged by [`ActiveEdgeList::merge_incoming`]. Its `last` must
     /// fit in `i32` (rows of a clip always do), its state in `L`.
     #[inline]
@@ -471,7 +485,8 @@ impl<L: Lane> ActiveEdgeList<L> {
         let m = EdgeMeta::of(e);
         self.meta.push(m);
         let eq = L::of(e.q);
-        let mut sl = self.slots();
+        // (`j <= n` in every index below.)
+        let mut sl = self.slots_to(n);
         let mut j = n;
         while j > 0 && sl.q[j - 1] > eq {
             sl.move_slot(j - 1, j);
@@ -1040,6 +1055,7 @@ impl ScanlineFiller {
         let right_limit = (cx1 - 1) * SUBPIXEL;
         let left_limit = cx0 * SUBPIXEL;
         let table = &mut self.table;
+        let lanes32 = self.lanes32;
         // The DDA state of an edge at its first row inside the clip, or None when it
         // affects no pixel of the clip.
         let build = |e: &Edge| -> Option<(i64, ActiveEdge)> {
@@ -1073,18 +1089,19 @@ impl ScanlineFiller {
                 let d = SUBPIXEL * dy;
                 let fy = first * SUBPIXEL - e.top.y;
                 let small = |v: i64| v.unsigned_abs() < 1 << 31;
-                let (q, r) = if small(e.top.x) & small(dx) & small(dy) & small(fy) {
+                // Within the `i32` lane bounds every factor is small without the checks:
+                // `|top.x| < 2^30`, `|dx| < 2^31`, `dy < 2^23`, and `0 <= fy < dy + 256`
+                // (the edge's first row in the clip is at most its last).
+                let (q, r) = if lanes32 || small(e.top.x) & small(dx) & small(dy) & small(fy) {
                     // Both products are below 2^62: N fits i64, and so does q·D − N.
-                    let n = e.top.x * dy + fy * dx;
-                    let q = div_ceil(n, d);
-                    (q, q * d - n)
+                    ceil_div_rem(e.top.x * dy + fy * dx, d)
                 } else {
                     let n = e.top.x as i128 * dy as i128 + fy as i128 * dx as i128;
                     // i128 division is slow; most inputs fit i64.
                     let (q, r) = match i64::try_from(n) {
-                        Ok(n64) if n64 != i64::MIN => {
-                            let q = div_ceil(n64, d);
-                            (q as i128, q as i128 * d as i128 - n64 as i128)
+                        Ok(n64) => {
+                            let (q, r) = ceil_div_rem(n64, d);
+                            (q as i128, r as i128)
                         }
                         _ => {
                             let q = div_ceil_i128(n, d as i128);
@@ -1093,13 +1110,13 @@ impl ScanlineFiller {
                     };
                     (q as i64, r as i64)
                 };
-                let inc = SUBPIXEL * dx;
+                let (qs, rs) = floor_div_rem(SUBPIXEL * dx, d);
                 ActiveEdge {
                     q,
                     r,
                     d,
-                    qs: inc.div_euclid(d),
-                    rs: inc.rem_euclid(d),
+                    qs,
+                    rs,
                     last,
                     winding: e.winding,
                     succ: NIL,

@@ -65,9 +65,18 @@ pub fn snap(v: f64) -> Result<i64, RasterError> {
 #[inline]
 pub fn round_half_away(t: f64) -> i64 {
     debug_assert!(t.abs() < (1u64 << 60) as f64);
+    round_unchecked(t)
+}
+
+/// [`round_half_away`] without its range assertion: its value for `|t| < 2^60` (where the
+/// additions cannot wrap), and some value for the rest (`as` saturates, NaN gives 0, the
+/// additions wrap), which the caller discards.
+#[inline(always)]
+fn round_unchecked(t: f64) -> i64 {
     let i = t as i64;
     let f = t - i as f64;
-    i + (f >= 0.5) as i64 - (f <= -0.5) as i64
+    i.wrapping_add((f >= 0.5) as i64)
+        .wrapping_sub((f <= -0.5) as i64)
 }
 
 /// Snaps every vertex of every contour, checking all of them first (an error anywhere
@@ -85,18 +94,21 @@ pub fn snap_contours(
         v.clear();
         // Fast path: when every coordinate times 256 is below 2^48 in magnitude (false for
         // NaN and ∞), every `snap` succeeds and equals `round_half_away`, so the contour is
-        // snapped in one pass with no error checks. Otherwise each coordinate goes through
-        // `snap`, which reports the first bad one.
-        let fits = c.iter().fold(true, |ok, p| {
-            ok & ((p[0] * SUBPIXEL as f64).abs() < FAST_SNAP_LIMIT)
-                & ((p[1] * SUBPIXEL as f64).abs() < FAST_SNAP_LIMIT)
-        });
-        if fits {
-            v.extend(c.iter().map(|p| SnappedPoint {
-                x: round_half_away(p[0] * SUBPIXEL as f64),
-                y: round_half_away(p[1] * SUBPIXEL as f64),
-            }));
-        } else {
+        // snapped in one pass that rounds every coordinate and checks the bound on the side
+        // (the rounding of a coordinate beyond it is well defined, a saturating cast, and is
+        // thrown away). Otherwise each coordinate goes through `snap`, which reports the
+        // first bad one.
+        let mut fits = true;
+        v.extend(c.iter().map(|p| {
+            let (tx, ty) = (p[0] * SUBPIXEL as f64, p[1] * SUBPIXEL as f64);
+            fits &= (tx.abs() < FAST_SNAP_LIMIT) & (ty.abs() < FAST_SNAP_LIMIT);
+            SnappedPoint {
+                x: round_unchecked(tx),
+                y: round_unchecked(ty),
+            }
+        }));
+        if !fits {
+            v.clear();
             for p in c {
                 v.push(SnappedPoint {
                     x: snap(p[0])?,
@@ -180,6 +192,27 @@ pub fn for_each_edge(contours: &[Vec<SnappedPoint>], mut f: impl FnMut(Edge)) {
 pub fn div_ceil(a: i64, b: i64) -> i64 {
     debug_assert!(b > 0);
     -((-a).div_euclid(b))
+}
+
+/// `(⌈n/d⌉, ⌈n/d⌉·d − n)` for `d > 0`: the quotient rounded up and its remainder, in
+/// `[0, d)`, from one truncating division (`t = n/d` toward zero, `m = n − t·d ∈ (−d, d)`;
+/// the quotient is `t + 1` exactly when `m > 0`) and no branch.
+#[inline]
+pub fn ceil_div_rem(n: i64, d: i64) -> (i64, i64) {
+    debug_assert!(d > 0);
+    let (t, m) = (n / d, n % d);
+    let c = (m > 0) as i64;
+    (t + c, (d & -c) - m)
+}
+
+/// `(⌊a/b⌋, a − ⌊a/b⌋·b)` for `b > 0` (Euclidean: the remainder is in `[0, b)`), from one
+/// truncating division and no branch.
+#[inline]
+pub fn floor_div_rem(a: i64, b: i64) -> (i64, i64) {
+    debug_assert!(b > 0);
+    let (t, m) = (a / b, a % b);
+    let c = (m < 0) as i64;
+    (t - c, m + (b & -c))
 }
 
 /// `ceil(a / b)` for `b > 0`, in i128.
@@ -383,6 +416,54 @@ mod tests {
                 (Ok(g), Ok(w)) => assert_eq!(g, w, "case {case}"),
                 (Err(g), Err(w)) => assert_eq!(g.to_string(), w.to_string(), "case {case}"),
                 (g, w) => panic!("case {case}: {g:?} vs {w:?}"),
+            }
+        }
+    }
+
+    /// `ceil_div_rem` and `floor_div_rem` against the definitions in `i128` (the least
+    /// `q` with `q·d >= n`, the greatest with `q·b <= a`), exhaustively over small ranges
+    /// and on random values up to the `i64` limits, with the remainder in `[0, d)`.
+    #[test]
+    fn division_helpers_match_definitions() {
+        use rand::{Rng, SeedableRng};
+        let check = |n: i64, d: i64| {
+            let (q, r) = ceil_div_rem(n, d);
+            let (n1, d1) = (n as i128, d as i128);
+            let want = (n1 + d1 - 1).div_euclid(d1);
+            assert_eq!(q as i128, want, "ceil {n} / {d}");
+            assert_eq!(r as i128, want * d1 - n1, "ceil rem {n} / {d}");
+            assert!((0..d).contains(&r), "ceil rem {n} / {d}");
+            let (q, r) = floor_div_rem(n, d);
+            let want = n1.div_euclid(d1);
+            assert_eq!(q as i128, want, "floor {n} / {d}");
+            assert_eq!(r as i128, n1 - want * d1, "floor rem {n} / {d}");
+            assert!((0..d).contains(&r), "floor rem {n} / {d}");
+        };
+        for d in 1..=40 {
+            for n in -200..=200 {
+                check(n, d);
+            }
+        }
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
+        for _ in 0..200_000 {
+            let d = match rng.gen_range(0..3) {
+                0 => rng.gen_range(1..=1 << 20),
+                1 => rng.gen_range(1..=i64::MAX),
+                _ => 256 * rng.gen_range(1..=1 << 23),
+            };
+            let n = match rng.gen_range(0..3) {
+                0 => rng.gen_range(-(1 << 40)..1 << 40),
+                1 => rng.gen(),
+                // Near multiples of d (wrapping for the largest d).
+                _ => d
+                    .wrapping_mul(rng.gen_range(-1000..1000))
+                    .wrapping_add(rng.gen_range(-1..=1)),
+            };
+            check(n, d);
+        }
+        for d in [1, 2, 255, 256, i64::MAX] {
+            for n in [i64::MIN, i64::MIN + 1, -1, 0, 1, i64::MAX - 1, i64::MAX] {
+                check(n, d);
             }
         }
     }

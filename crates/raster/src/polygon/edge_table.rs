@@ -266,9 +266,11 @@ impl<E> EdgeTable<E> {
     pub fn insert(&mut self, row: i64, e: E) {
         let b = (row - self.base) as usize;
         let id = self.edges.len() as u32;
+        // One bounds check for the bucket (the pushes cannot move `head`).
+        let h = &mut self.head[b];
         self.edges.push(e);
-        self.next.push(self.head[b]);
-        self.head[b] = id;
+        self.next.push(*h);
+        *h = id;
     }
 
     /// The edges of the bucket for scanline `row` (relative index), newest first.

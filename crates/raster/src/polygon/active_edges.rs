@@ -821,7 +821,7 @@ impl<L: Lane> ActiveEdgeList<L> {
         // no branch per edge.
         let n = self.meta.len();
         if self.bidx.len() < n {
-            self.bidx.resize(n, 0);
+            grow(&mut self.bidx, n);
         }
         let b = &mut self.bidx[..n];
         let mut k = 0;
@@ -836,6 +836,14 @@ impl<L: Lane> ActiveEdgeList<L> {
         self.all_bounds = k == n;
         self.bidx_valid = true;
     }
+}
+
+/// Grows `v` to `n` entries (zeros): out of line, so that a caller whose buffer is
+/// already big enough (every row once warm) saves no registers for it.
+#[cold]
+#[inline(never)]
+fn grow(v: &mut Vec<u32>, n: usize) {
+    v.resize(n, 0);
 }
 
 /// Emits the runs `[b_0, b_1), [b_2, b_3), …` (an odd last `b` runs to `cx1`), clipped to

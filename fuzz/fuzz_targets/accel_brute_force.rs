@@ -10,31 +10,16 @@
 
 use libfuzzer_sys::fuzz_target;
 use scanray_trace::accel::triangle::{intersect_triangle, RayPre};
-use scanray_trace::accel::{Accel, BuildOptions, Ray32};
+use scanray_trace::accel::{Accel, BuildOptions};
 
-fn coord(b: u8) -> f32 {
-    // 16 grid values per axis, scaled so that some products are inexact.
-    f32::from(b & 15) * 0.375 - 2.5
-}
+#[path = "grid_mesh.rs"]
+mod grid_mesh;
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&head, rest)) = data.split_first() else {
+    let Some((positions, indices, mut rays)) = grid_mesh::decode(data) else {
         return;
     };
-    let nt = (usize::from(head) % 96 + 1).min(rest.len() / 9);
-    if nt == 0 {
-        return;
-    }
-    let (tri_bytes, ray_bytes) = rest.split_at(nt * 9);
-    let mut positions = Vec::with_capacity(nt * 3);
-    let mut indices = Vec::with_capacity(nt);
-    for (t, c) in tri_bytes.chunks_exact(9).enumerate() {
-        for v in 0..3 {
-            positions.push([coord(c[3 * v]), coord(c[3 * v + 1]), coord(c[3 * v + 2])]);
-        }
-        let i = 3 * t as u32;
-        indices.push([i, i + 1, i + 2]);
-    }
+    rays.truncate(32);
     let Ok(accel) = Accel::build(&positions, &indices) else {
         return;
     };
@@ -47,19 +32,6 @@ fuzz_target!(|data: &[u8]| {
         },
     )
     .expect("same mesh");
-    let rays: Vec<Ray32> = ray_bytes
-        .chunks_exact(6)
-        .take(32)
-        .map(|c| {
-            let o = [coord(c[0]) * 1.7, coord(c[1]) * 1.7, coord(c[2]) * 1.7];
-            // Toward a grid point (often a vertex), never a zero direction.
-            let mut d = [coord(c[3]) - o[0], coord(c[4]) - o[1], coord(c[5]) - o[2]];
-            if d == [0.0; 3] {
-                d = [0.0, 0.0, 1.0];
-            }
-            Ray32::new(o, d)
-        })
-        .collect();
     for ray in &rays {
         let pre = RayPre::new(ray.origin, ray.dir);
         let mut want = f32::INFINITY;

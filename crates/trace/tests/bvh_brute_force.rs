@@ -5,6 +5,11 @@
 
 mod support;
 
+/// The `accel_brute_force` fuzz target's input format (seeded cases and a saved input are
+/// decoded exactly as the fuzzer decodes them).
+#[path = "../../../fuzz/fuzz_targets/grid_mesh.rs"]
+mod grid_mesh;
+
 use rand::Rng;
 use scanray_trace::accel::bvh8::PACKET;
 use scanray_trace::accel::triangle::{intersect_triangle, RayPre};
@@ -183,37 +188,6 @@ fn bad_input_is_an_error_or_a_miss_never_a_panic() {
     );
 }
 
-/// A mesh and rays decoded from `accel_brute_force` fuzz bytes (the fuzz target's format:
-/// a 16-value grid, so collinear and coincident triangles are common; rays toward grid
-/// points).
-fn grid_case(data: &[u8]) -> (Vec<[f32; 3]>, Vec<[u32; 3]>, Vec<Ray32>) {
-    let coord = |b: u8| f32::from(b & 15) * 0.375 - 2.5;
-    let (&head, rest) = data.split_first().unwrap();
-    let nt = (usize::from(head) % 96 + 1).min(rest.len() / 9);
-    let (tri_bytes, ray_bytes) = rest.split_at(nt * 9);
-    let mut pos = Vec::new();
-    let mut idx = Vec::new();
-    for (t, c) in tri_bytes.chunks_exact(9).enumerate() {
-        for v in 0..3 {
-            pos.push([coord(c[3 * v]), coord(c[3 * v + 1]), coord(c[3 * v + 2])]);
-        }
-        let i = 3 * t as u32;
-        idx.push([i, i + 1, i + 2]);
-    }
-    let rays = ray_bytes
-        .chunks_exact(6)
-        .map(|c| {
-            let o = [coord(c[0]) * 1.7, coord(c[1]) * 1.7, coord(c[2]) * 1.7];
-            let mut d = [coord(c[3]) - o[0], coord(c[4]) - o[1], coord(c[5]) - o[2]];
-            if d == [0.0; 3] {
-                d = [0.0, 0.0, 1.0];
-            }
-            Ray32::new(o, d)
-        })
-        .collect();
-    (pos, idx, rays)
-}
-
 /// Both collapses against brute force on `t`, bit for bit.
 fn check_collapses(pos: &[[f32; 3]], idx: &[[u32; 3]], rays: &[Ray32]) {
     let dp = Accel::build(pos, idx).unwrap();
@@ -238,7 +212,8 @@ fn degenerate_triangles_hit_inside_their_boxes() {
     // The regression input the fuzz target found (two collinear "triangles" in one line,
     // and a ray whose watertight-test t on them fell before their boxes, so the greedy
     // tree culled the closer one), then seeded grid meshes of the same kind.
-    let (pos, idx, rays) = grid_case(include_bytes!("data/fuzz-degenerate-segments.bin"));
+    let (pos, idx, rays) =
+        grid_mesh::decode(include_bytes!("data/fuzz-degenerate-segments.bin")).expect("a mesh");
     check_collapses(&pos, &idx, &rays);
     let mut r = rng(41);
     let mut degenerate_hits = 0;
@@ -272,7 +247,7 @@ fn degenerate_triangles_hit_inside_their_boxes() {
                 bytes[ray + 3..ray + 6].copy_from_slice(&vb);
             }
         }
-        let (pos, idx, rays) = grid_case(&bytes);
+        let (pos, idx, rays) = grid_mesh::decode(&bytes).expect("a mesh");
         check_collapses(&pos, &idx, &rays);
         // The invariant itself: every hit lies at or after its triangle's box entry.
         for ray in &rays {

@@ -264,6 +264,18 @@ def main():
     ok = all(r[6] >= 0.9999 and (np.isnan(r[8]) or r[8] <= 1e-4) for r in rows)
     print()
     print("agreement >= 99.99% and max rel dt <= 1e-4:", "PASS" if ok else "FAIL")
+    if not quick:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import results
+        results.save("embree", "python3 bench/vs_embree.py", {
+            "rays": [dict(mesh=name, rays=kind, count=n, embree_1t=e, scanray_1t=s1, scanray_all=sn,
+                          agreement=agree, disagreeing=dis,
+                          max_rel_dt=None if np.isnan(rel) else float(rel))
+                     for name, kind, n, e, s1, sn, agree, dis, rel, prim in rows],
+            "builds": [dict(mesh=name, triangles=nt, embree_1t_ms=e1, embree_all_ms=en,
+                            scanray_1t_ms=s1, scanray_all_ms=sn)
+                       for name, nt, e1, en, s1, sn in builds],
+            "pass": bool(ok)})
     return 0 if ok else 1
 
 

@@ -212,6 +212,7 @@ def main():
           "| POV-Ray CPU s | scanray CPU s | CPU ratio |")
     print("|---|---|---|---:|---:|---:|---:|---:|---:|")
     diffs = {}
+    rows = []
     for name in names:
         toml = os.path.join(scene_dir, name + ".toml")
         with open(toml, "rb") as f:
@@ -229,6 +230,9 @@ def main():
                 print("| %s | %dx%d | %s | %.2f | %.2f | %.2fx | %.2f | %.2f | %.2fx |"
                       % (name, w, h, label, tp[0], ts[0], tp[0] / ts[0], tp[1], ts[1],
                          tp[1] / max(ts[1], 1e-9)), flush=True)
+                rows.append(dict(scene=name, width=w, height=h, threads=threads or ncpu,
+                                 povray_wall=tp[0], scanray_wall=ts[0],
+                                 povray_cpu=tp[1], scanray_cpu=ts[1]))
                 if (w, h) == sizes[0] and threads == 1:
                     if any(m.get("transmit", 0) for m in scene.get("materials", {}).values()):
                         # re-render POV-Ray with the shadow copies for the comparison
@@ -243,6 +247,15 @@ def main():
     for name, (mean, share) in diffs.items():
         print("| %s | %.2f | %.2f%% |" % (name, mean, share))
     print("\nimages and .pov files in", work)
+    if not args.scenes:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import results
+        cmd = "python3 bench/vs_povray.py" + "".join(
+            f" --{k} {v}" for k, v in [("sizes", args.sizes), ("threads", args.threads),
+                                       ("repeat", args.repeat)]
+            if v != ap.get_default(k))
+        results.save("povray", cmd, {"povray": ver, "rows": rows,
+                                     "diffs": {k: dict(mean=m, share=s) for k, (m, s) in diffs.items()}})
 
 
 if __name__ == "__main__":

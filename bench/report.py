@@ -1,0 +1,236 @@
+#!/usr/bin/env python3
+"""Write the performance tables of docs/performance.md and README.md from the last runs.
+
+    python3 bench/report.py          # rewrite both files from bench/results/*.json
+    python3 bench/report.py --check  # exit 1 if either file differs from what it would write
+
+Each benchmark script (raster.py, vs_povray.py, vs_embree.py, vs_python.py) leaves one run
+in bench/results/<name>.json; this script only formats those numbers, so the tables in the
+docs are never typed by hand. In README.md it replaces the lines between
+`<!-- perf:begin -->` and `<!-- perf:end -->`; docs/performance.md it writes whole.
+"""
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+import results  # noqa: E402
+
+# (label, group, scanray id, peers {column: id}) for the raster table.
+RASTER_ROWS = [
+    ("2000 random lines, 1024² (aliased hairline)", "lines", "scanray",
+     {"tiny-skia": "tiny-skia hairline", "embedded-graphics": "embedded-graphics"}),
+    ("500 random circles, 1024²", "circles", "scanray",
+     {"tiny-skia": "tiny-skia hairline", "embedded-graphics": "embedded-graphics"}),
+    ("1000 clipped lines, endpoints at ±1e9", "clipped_lines", "scanray endpoints ±1e9",
+     {"tiny-skia": "tiny-skia hairline endpoints ±1e9"}),
+]
+FILL_CASES = [
+    ("rect256", "rect 256²"),
+    ("poly10_nz_256", "10-gon NonZero 256²"),
+    ("poly10_nz_8", "10-gon NonZero 8²"),
+    ("poly40_eo_256", "40-gon EvenOdd 256²"),
+    ("stroke10_w5", "stroke, 10-vertex polyline, width 5"),
+]
+
+
+def fmt_time(ns):
+    if ns is None:
+        return "–"
+    if ns >= 1e6:
+        return f"{ns / 1e6:.2f} ms"
+    if ns >= 1e3:
+        return f"{ns / 1e3:.1f} µs"
+    return f"{ns:.0f} ns"
+
+
+def ratio(a, b):
+    """How many times faster b is than a (a / b), as a table cell."""
+    if a is None or b is None or b <= 0:
+        return "–"
+    return f"**{a / b:.2f}×**" if a / b >= 1 else f"{a / b:.2f}×"
+
+
+def machine_line(run):
+    m = run["machine"]
+    return f"{m['cpu']}, {m['logical_cpus']} logical CPUs"
+
+
+def raster_rows(run):
+    g = run["groups"]
+    rows = []
+    for label, group, ours, peers in RASTER_ROWS:
+        t = g.get(group, {})
+        s = t.get(ours)
+        rows.append((label, s, {k: t.get(v) for k, v in peers.items()}))
+    for aa, gname in [(False, "fill_aliased"), (True, "fill_aa")]:
+        t = g.get(gname, {})
+        for case, label in FILL_CASES:
+            s = t.get(f"scanray/{case}")
+            rows.append((("AA " if aa else "aliased ") + label, s,
+                         {"tiny-skia": t.get(f"tiny-skia/{case}")}))
+    return rows
+
+
+def raster_table(run):
+    out = ["| benchmark | scanray | tiny-skia | embedded-graphics | vs tiny-skia | vs e-g |",
+           "|---|---:|---:|---:|---:|---:|"]
+    for label, s, peers in raster_rows(run):
+        if s is None:
+            continue
+        ts, eg = peers.get("tiny-skia"), peers.get("embedded-graphics")
+        out.append(f"| {label} | {fmt_time(s)} | {fmt_time(ts)} | {fmt_time(eg)} "
+                   f"| {ratio(ts, s)} | {ratio(eg, s) if eg else '–'} |")
+    return out
+
+
+def povray_table(run):
+    out = ["| scene | size | threads | POV-Ray wall | scanray wall | wall ratio | CPU-time ratio |",
+           "|---|---|---:|---:|---:|---:|---:|"]
+    for r in run["rows"]:
+        out.append(f"| {r['scene']} | {r['width']}×{r['height']} | {r['threads']} "
+                   f"| {r['povray_wall']:.2f} s | {r['scanray_wall']:.2f} s "
+                   f"| {ratio(r['povray_wall'], r['scanray_wall'])} "
+                   f"| {ratio(r['povray_cpu'], max(r['scanray_cpu'], 1e-9))} |")
+    out += ["", "| scene | mean abs. difference (/255) | pixels off by > 8/255 |", "|---|---:|---:|"]
+    for name, d in sorted(run["diffs"].items()):
+        out.append(f"| {name} | {d['mean']:.2f} | {d['share']:.2f}% |")
+    return out
+
+
+def embree_table(run):
+    out = ["| mesh | rays | count | Embree 1T Mrays/s | scanray 1T Mrays/s | ratio | scanray all threads "
+           "| hit/miss agreement | max rel. abs(Δt) |",
+           "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in run["rays"]:
+        rel = "–" if r["max_rel_dt"] is None else f"{r['max_rel_dt']:.1e}"
+        out.append(f"| {r['mesh']} | {r['rays']} | {r['count']} | {r['embree_1t']:.2f} "
+                   f"| {r['scanray_1t']:.2f} | {ratio(r['scanray_1t'], r['embree_1t'])} "
+                   f"| {r['scanray_all']:.2f} | {100 * r['agreement']:.4f}% | {rel} |")
+    out += ["", "| mesh | triangles | Embree build 1T | scanray build 1T | Embree time / scanray time |",
+            "|---|---:|---:|---:|---:|"]
+    for b in run["builds"]:
+        out.append(f"| {b['mesh']} | {b['triangles']} | {b['embree_1t_ms']:.1f} ms "
+                   f"| {b['scanray_1t_ms']:.1f} ms | {ratio(b['embree_1t_ms'], b['scanray_1t_ms'])} |")
+    return out
+
+
+def python_table(run):
+    out = ["| section | case | scanray | peer | peer time | ratio (peer / scanray) |",
+           "|---|---|---:|---|---:|---:|"]
+    for r in run["rows"]:
+        out.append(f"| {r['section']} | {r['case']} | {fmt_time(r['scanray_ns'])} | {r['peer']} "
+                   f"| {fmt_time(r['peer_ns'])} | {ratio(r['peer_ns'], r['scanray_ns'])} |")
+    return out
+
+
+SECTIONS = [
+    ("raster", "2D rasterization against tiny-skia and embedded-graphics",
+     "Criterion, every contender in the same group and run; times are medians. Ratio = peer "
+     "time / scanray time (> 1: scanray is faster). AA rows compare scanray's exact-area "
+     "coverage with tiny-skia's 4×4 supersampling; aliased fills go through each library's "
+     "path fill.", "python3 bench/raster.py", raster_table),
+    ("povray", "Ray tracing against POV-Ray 3.7",
+     "Each `examples/scenes/*.toml` converted to POV-Ray SDL and rendered by both programs; "
+     "whole-process times (POV-Ray `+WTn`, `scanray --threads n`). Ratio = POV-Ray time / "
+     "scanray time. The images are compared on 8-bit sRGB at the first size.",
+     "python3 bench/vs_povray.py", povray_table),
+    ("embree", "Ray queries against Embree",
+     "The same float32 rays through embreex (`INTERSECT` / `OCCLUDED`) and `scanray rays`, "
+     "both pinned to one CPU for the single-thread columns; scanray's time is its batch call "
+     "(I/O excluded), repetitions interleaved, best of three. Ratio = scanray Mrays/s / "
+     "Embree Mrays/s.", "python3 bench/vs_embree.py", embree_table),
+    ("python", "From Python: scikit-image, Pillow, skia-python, embreex",
+     "Every contender in one Python process on identical geometry. Ratio = peer time / "
+     "scanray time.", "python3 bench/vs_python.py", python_table),
+]
+
+
+def performance_md():
+    out = ["# Performance", "",
+           "Every table on this page is written by `python3 bench/report.py` from the last run "
+           "of each benchmark script (kept in `bench/results/`); run a script, then the report, "
+           "to refresh a table.", "",
+           "Peers always run in the same process or criterion group as scanray, one after the "
+           "other, so the **ratio** is the figure to read: on a shared virtual machine absolute "
+           "times move by up to 2× within minutes, and a ratio by 10-30% between runs. Thread "
+           "scaling cannot be judged on such a machine; the single-thread columns are the "
+           "comparison.", ""]
+    for name, title, how, cmd, table in SECTIONS:
+        run = results.load(name)
+        out += [f"## {title}", "", how, "", "```sh", run["command"] if run else cmd, "```", ""]
+        if run is None:
+            out += ["Not run yet: no `bench/results/%s.json`." % name, ""]
+            continue
+        out += [f"Machine: {machine_line(run)}.", ""] + table(run) + [""]
+    return "\n".join(out)
+
+
+def readme_block():
+    """The README's one short table: the headline ratio of each comparison."""
+    out = ["| comparison | scanray is | reproduce |", "|---|---|---|"]
+    raster = results.load("raster")
+    if raster:
+        rows = {label: (s, p) for label, s, p in raster_rows(raster)}
+        for label in ["2000 random lines, 1024² (aliased hairline)", "500 random circles, 1024²",
+                      "aliased 10-gon NonZero 256²", "AA 10-gon NonZero 256²"]:
+            s, p = rows.get(label, (None, {}))
+            ts = p.get("tiny-skia")
+            if s and ts:
+                out.append(f"| {label} vs tiny-skia | {ts / s:.2f}× faster | `python3 bench/raster.py` |")
+    pov = results.load("povray")
+    if pov:
+        big = [r for r in pov["rows"] if r["threads"] == 1]
+        if big:
+            size = max((r["width"] * r["height"], r["width"], r["height"]) for r in big)
+            big = [r for r in big if r["width"] * r["height"] == size[0]]
+            lo = min(r["povray_wall"] / r["scanray_wall"] for r in big)
+            hi = max(r["povray_wall"] / r["scanray_wall"] for r in big)
+            out.append(f"| ray tracing vs POV-Ray 3.7, {size[1]}×{size[2]}, 1 thread, {len(big)} scenes "
+                       f"| {lo:.2f}-{hi:.2f}× faster | `python3 bench/vs_povray.py` |")
+    emb = results.load("embree")
+    if emb:
+        rs = [r["scanray_1t"] / r["embree_1t"] for r in emb["rays"]]
+        out.append(f"| ray queries vs Embree, 1 thread, bunny + armadillo, primary/incoherent/shadow "
+                   f"| {min(rs):.2f}-{max(rs):.2f}× Embree's rate | `python3 bench/vs_embree.py` |")
+    py = results.load("python")
+    if py:
+        for r in py["rows"]:
+            if r.get("headline"):
+                out.append(f"| {r['section']}: {r['case']} vs {r['peer']} "
+                           f"| {r['peer_ns'] / r['scanray_ns']:.2f}× faster | `python3 bench/vs_python.py` |")
+    return "\n".join(out)
+
+
+def with_readme_block(text):
+    begin, end = "<!-- perf:begin -->", "<!-- perf:end -->"
+    a, b = text.index(begin) + len(begin), text.index(end)
+    return text[:a] + "\n" + readme_block() + "\n" + text[b:]
+
+
+def main():
+    check = "--check" in sys.argv
+    targets = {
+        os.path.join(ROOT, "docs", "performance.md"): lambda old: performance_md(),
+        os.path.join(ROOT, "README.md"): with_readme_block,
+    }
+    stale = []
+    for path, make in targets.items():
+        old = open(path).read() if os.path.exists(path) else ""
+        new = make(old)
+        if new != old:
+            stale.append(os.path.relpath(path, ROOT))
+            if not check:
+                with open(path + ".tmp", "w") as f:
+                    f.write(new)
+                os.replace(path + ".tmp", path)
+    if check and stale:
+        print("out of date:", ", ".join(stale))
+        return 1
+    print(("would rewrite: " if check else "rewrote: ") + (", ".join(stale) or "nothing"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -2,9 +2,15 @@
 //!
 //! - [`load_obj`] reads Wavefront OBJ through `tobj` (polygons fan-triangulated, one index
 //!   per vertex) and maps MTL materials to Phong parameters ([`MeshMaterial`]).
-//! - [`load_ply`] reads Stanford PLY through `ply-rs-bw`, ASCII and binary of either byte
-//!   order, with any extra vertex or face properties ignored.
-//! - [`load`] picks one by the file extension.
+//! - [`load_ply`] reads Stanford PLY (ASCII and binary of either byte order, with any extra
+//!   vertex or face properties ignored) with its own reader, whose work is bounded by the
+//!   file's size whatever the header claims.
+//! - [`load`] picks one by the file extension; [`load_with_limit`] also takes the largest
+//!   file size to accept. [`parse_obj`] and [`parse_ply`] read bytes already in memory.
+//!
+//! Every file (mesh and MTL) must be a regular file (a device such as `/dev/zero` is
+//! refused before reading) of at most the size limit ([`MAX_MESH_BYTES`] by default);
+//! [`read_limited`] is that check.
 //!
 //! # Invariants of a loaded [`TriangleMesh`]
 //! - every position (and normal) is finite;
@@ -14,7 +20,8 @@
 //!
 //! Errors name the file and, where the format has lines, the line (`file:line: message`).
 //! Nothing here panics on bad input; recoverable problems (a missing MTL file, an undefined
-//! material) become [`TriangleMesh::warnings`] and a default material.
+//! material) become [`TriangleMesh::warnings`] and a default material, and a mesh without
+//! any face loads with a warning (every ray misses it).
 #![forbid(unsafe_code)]
 
 mod error;
@@ -24,10 +31,45 @@ mod ply;
 
 pub use error::MeshError;
 pub use material::MeshMaterial;
-pub use obj::load_obj;
-pub use ply::load_ply;
+pub use obj::{load_obj, parse_obj};
+pub use ply::{load_ply, parse_ply};
 
+use std::io::Read;
 use std::path::Path;
+
+/// The default largest mesh file, in bytes: 4 GiB.
+pub const MAX_MESH_BYTES: u64 = 4 << 30;
+
+/// Reads `path`, which must be a regular file (after following links) of at most
+/// `max_bytes` bytes; `what` names the file's role in the messages ("mesh", "material
+/// library"). The size is checked before reading and enforced while reading, so a file
+/// that grows meanwhile cannot exceed it either.
+pub fn read_limited(path: &Path, max_bytes: u64, what: &str) -> Result<Vec<u8>, MeshError> {
+    let err = |m: String| MeshError::new(path, None, m);
+    let f = std::fs::File::open(path).map_err(|e| err(e.to_string()))?;
+    let meta = f.metadata().map_err(|e| err(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(err(format!(
+            "the {what} is not a regular file (devices, pipes and folders are refused)"
+        )));
+    }
+    let too_big = |n: u64| {
+        err(format!(
+            "the {what} is {n} bytes, over the limit of {max_bytes} bytes"
+        ))
+    };
+    if meta.len() > max_bytes {
+        return Err(too_big(meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    f.take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| err(e.to_string()))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_big(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
 
 /// An indexed triangle mesh.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -104,16 +146,25 @@ impl TriangleMesh {
     }
 }
 
-/// Loads an `.obj` or `.ply` file (by extension, case-insensitive).
+/// Loads an `.obj` or `.ply` file (by extension, case-insensitive) of at most
+/// [`MAX_MESH_BYTES`].
 pub fn load(path: impl AsRef<Path>) -> Result<TriangleMesh, MeshError> {
+    load_with_limit(path, MAX_MESH_BYTES)
+}
+
+/// [`load`] with the largest file size to accept, in bytes (the mesh and each MTL file).
+pub fn load_with_limit(path: impl AsRef<Path>, max_bytes: u64) -> Result<TriangleMesh, MeshError> {
     let path = path.as_ref();
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default();
     match ext.as_str() {
-        "obj" => load_obj(path),
-        "ply" => load_ply(path),
+        "obj" => {
+            let bytes = read_limited(path, max_bytes, "mesh")?;
+            obj::parse_obj_reading_mtl(&bytes, path, max_bytes)
+        }
+        "ply" => parse_ply(&read_limited(path, max_bytes, "mesh")?, path),
         _ => Err(MeshError::new(
             path,
             None,

@@ -135,11 +135,43 @@ fn triple(c: Option<[f32; 3]>) -> Option<[f64; 3]> {
     c.map(|c| c.map(f64::from))
 }
 
-/// Loads an OBJ file (and the MTL files it names, relative to it).
+/// Loads an OBJ file (and the MTL files it names, relative to it), each a regular file of
+/// at most [`crate::MAX_MESH_BYTES`].
 pub fn load_obj(path: impl AsRef<Path>) -> Result<TriangleMesh, MeshError> {
     let file = path.as_ref();
-    let bytes = std::fs::read(file).map_err(|e| MeshError::new(file, None, e.to_string()))?;
-    let text = String::from_utf8_lossy(&bytes);
+    let bytes = crate::read_limited(file, crate::MAX_MESH_BYTES, "mesh")?;
+    parse_obj_reading_mtl(&bytes, file, crate::MAX_MESH_BYTES)
+}
+
+/// Parses OBJ bytes without reading any other file: every `mtllib` is reported as a
+/// warning and every face gets the default material. `file` names the source in messages.
+pub fn parse_obj(bytes: &[u8], file: &Path) -> Result<TriangleMesh, MeshError> {
+    parse_with(bytes, file, &|_| Err(tobj::LoadError::OpenFileFailed))
+}
+
+/// Parses OBJ bytes, reading the MTL files it names relative to `file`'s folder through
+/// [`crate::read_limited`] (so an MTL that is a device or too large is a warning, not a hang).
+pub(crate) fn parse_obj_reading_mtl(
+    bytes: &[u8],
+    file: &Path,
+    max_bytes: u64,
+) -> Result<TriangleMesh, MeshError> {
+    let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
+    parse_with(bytes, file, &|p| {
+        let mtl = crate::read_limited(&base.join(p), max_bytes, "material library")
+            .map_err(|_| tobj::LoadError::OpenFileFailed)?;
+        tobj::load_mtl_buf(&mut std::io::BufReader::new(&mtl[..]))
+    })
+}
+
+type MtlLoader<'a> = dyn Fn(&Path) -> tobj::MTLLoadResult + 'a;
+
+fn parse_with(
+    bytes: &[u8],
+    file: &Path,
+    load_mtl: &MtlLoader<'_>,
+) -> Result<TriangleMesh, MeshError> {
+    let text = String::from_utf8_lossy(bytes);
     let scan = prescan(&text, file)?;
 
     let opts = tobj::LoadOptions {
@@ -148,9 +180,8 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<TriangleMesh, MeshError> {
         ignore_points: true,
         ignore_lines: true,
     };
-    let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut reader = std::io::BufReader::new(&bytes[..]);
-    let (models, mtl) = tobj::load_obj_buf(&mut reader, &opts, |p| tobj::load_mtl(base.join(p)))
+    let mut reader = std::io::BufReader::new(bytes);
+    let (models, mtl) = tobj::load_obj_buf(&mut reader, &opts, |p| load_mtl(p))
         .map_err(|e| MeshError::new(file, None, format!("OBJ: {e}")))?;
 
     let mut warnings = Vec::new();
@@ -226,6 +257,14 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<TriangleMesh, MeshError> {
     if all_normals && !normals.is_empty() && normals.iter().all(|n| n.iter().all(|c| c.is_finite()))
     {
         mesh.normals = Some(normals);
+    }
+    if mesh.indices.is_empty() {
+        let what = if mesh.positions.is_empty() {
+            "the mesh has no vertices and no faces"
+        } else {
+            "the mesh has no faces"
+        };
+        warnings.push(format!("{}: {what}; every ray misses it", file.display()));
     }
     mesh.warnings = warnings;
     mesh.validate(file)?;

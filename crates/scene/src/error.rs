@@ -42,10 +42,43 @@ impl SceneError {
 
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // Messages quote user text (keys, names, paths): control characters are escaped so
+        // that the error stays one line and sends nothing raw to a terminal.
+        let file = escape_controls(&self.file);
+        let message = escape_controls(&self.message);
         match self.location {
-            Some((line, col)) => write!(f, "{}:{line}:{col}: {}", self.file, self.message),
-            None => write!(f, "{}: {}", self.file, self.message),
+            Some((line, col)) => write!(f, "{file}:{line}:{col}: {message}"),
+            None => write!(f, "{file}: {message}"),
         }
+    }
+}
+
+/// `s` with every control character (newline, ESC, DEL, C1 controls, ...) written as
+/// `{:?}` would write it (`\n`, `\u{1b}`); everything else unchanged.
+pub fn escape_controls(s: &str) -> String {
+    if !s.chars().any(char::is_control) {
+        return s.to_owned();
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        if c.is_control() {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// A number for a message, compactly: integers below 10^15 as integers, magnitudes in
+/// [10^-4, 10^15) in plain notation, anything else in exponent notation (`1e308`, not
+/// 309 digits). Every form is the shortest that reads back to the same `f64`.
+pub fn fmt_number(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 || (1e-4..1e15).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
 

@@ -21,6 +21,7 @@ pub mod reader;
 
 pub use error::SceneError;
 pub use parse::{
-    check_image, load_scene, load_scene_with_warnings, parse_scene, parse_scene_with_warnings,
-    MAX_DEPTH, MAX_PIXELS, MAX_SAMPLES,
+    check_image, load_scene, load_scene_with_warnings, parse_scene, parse_scene_with_options,
+    parse_scene_with_warnings, scene_text, LoadOptions, LoadedScene, MAX_DEPTH, MAX_PIXELS,
+    MAX_SAMPLES, MAX_SCENE_BYTES,
 };

@@ -40,7 +40,7 @@ fn cache() -> &'static Mutex<HashMap<PathBuf, Cached>> {
 }
 
 /// Loads (or reuses) the mesh at `path`: its shared data, its materials and warnings.
-fn load(path: &std::path::Path) -> Result<Loaded, String> {
+fn load(path: &std::path::Path, max_bytes: u64) -> Result<Loaded, String> {
     let key = std::fs::canonicalize(path).map_err(|e| format!("{}: {e}", path.display()))?;
     if let Ok(c) = cache().lock() {
         if let Some((weak, mats, warnings)) = c.get(&key) {
@@ -51,7 +51,7 @@ fn load(path: &std::path::Path) -> Result<Loaded, String> {
     }
     // Loaded through the path as the scene names it (joined to the scene's directory), so
     // that loader errors and warnings show that path, not the canonical absolute one.
-    let mesh = scanray_mesh::load(path).map_err(|e| e.to_string())?;
+    let mesh = scanray_mesh::load_with_limit(path, max_bytes).map_err(|e| e.to_string())?;
     let data = MeshData::new(
         mesh.positions,
         mesh.normals,
@@ -117,7 +117,9 @@ pub fn mesh(t: &TableReader<'_>, ctx: &mut ObjectContext<'_>) -> Result<Object, 
         None => None,
     };
     let path = ctx.base_dir.join(file);
-    let (data, materials, warnings) = load(&path).map_err(|e| t.error(&file_span, e))?;
+    let (data, materials, warnings) =
+        load(&path, ctx.max_mesh_bytes).map_err(|e| t.error(&file_span, e))?;
+    ctx.files.push(path);
     ctx.warnings
         .extend(warnings.iter().map(|w| t.error(&file_span, w).to_string()));
     let (material, base) = match override_material {

@@ -20,7 +20,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// The object types this build understands, for messages.
-pub const OBJECT_TYPES: &[&str] = &["sphere", "plane", "triangle", "polygon", "box"];
+pub const OBJECT_TYPES: &[&str] = &["sphere", "plane", "triangle", "polygon", "box", "mesh"];
 
 /// The materials defined so far: the list the renderer indexes and a name lookup.
 #[derive(Debug, Clone, Default)]
@@ -51,6 +51,11 @@ pub struct ObjectContext<'a> {
     pub materials: &'a mut Materials,
     /// Warnings for the user, each one line `file:line:column: message`.
     pub warnings: &'a mut Vec<String>,
+    /// The largest mesh (and MTL) file to read, in bytes.
+    pub max_mesh_bytes: u64,
+    /// Every file read besides the scene itself (meshes), so that a caller can refuse to
+    /// overwrite one of them.
+    pub files: &'a mut Vec<std::path::PathBuf>,
 }
 
 impl ObjectContext<'_> {

@@ -8,7 +8,7 @@
 //! ior 1 (POV-Ray's finish defaults). The camera, image size, every colour and all geometry
 //! are required.
 
-use crate::error::{SceneError, Span};
+use crate::error::{fmt_number, SceneError, Span};
 use crate::node::Node;
 use crate::objects::{parse_object, Materials, ObjectContext};
 use crate::reader::{Source, TableReader};
@@ -55,6 +55,38 @@ pub fn check_image(image: &ImageSettings) -> Result<(), String> {
     Ok(())
 }
 
+/// The default largest scene file, in bytes: 64 MiB.
+pub const MAX_SCENE_BYTES: u64 = 64 << 20;
+
+/// Limits for reading a scene and the files it names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// The largest scene file, in bytes.
+    pub max_scene_bytes: u64,
+    /// The largest mesh (and MTL) file, in bytes.
+    pub max_mesh_bytes: u64,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self {
+            max_scene_bytes: MAX_SCENE_BYTES,
+            max_mesh_bytes: scanray_mesh::MAX_MESH_BYTES,
+        }
+    }
+}
+
+/// A parsed scene with its loaders' warnings and the files it read besides itself.
+#[derive(Debug)]
+pub struct LoadedScene {
+    /// The scene.
+    pub scene: Scene,
+    /// Loader warnings, one line each (see [`load_scene_with_warnings`]).
+    pub warnings: Vec<String>,
+    /// The mesh files the scene names, as opened (joined to the scene's folder).
+    pub files: Vec<std::path::PathBuf>,
+}
+
 /// Reads a scene from a file; errors name the file as given. Warnings are dropped; see
 /// [`load_scene_with_warnings`].
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
@@ -65,13 +97,24 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
 /// or material is missing), each one line `scene.toml:line:column: message`.
 pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-        file: name.clone(),
-        location: None,
-        message: format!("cannot read the scene: {e}"),
+    let bytes = scanray_mesh::read_limited(path, MAX_SCENE_BYTES, "scene").map_err(|e| {
+        SceneError {
+            file: name.clone(),
+            location: None,
+            message: format!("cannot read the scene: {}", e.message),
+        }
     })?;
+    let text = scene_text(&bytes, &name)?;
     let base = path.parent().unwrap_or_else(|| Path::new(""));
-    parse_scene_with_warnings(&text, &name, base)
+    parse_scene_with_warnings(text, &name, base)
+}
+
+/// The scene bytes as UTF-8 text, or an error at the first invalid byte.
+pub fn scene_text<'a>(bytes: &'a [u8], file_name: &str) -> Result<&'a str, SceneError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or("");
+        SceneError::at(file_name, valid, valid.len(), "the file is not valid UTF-8")
+    })
 }
 
 /// Parses scene text. `file_name` is used in messages; `base_dir` resolves relative paths.
@@ -86,6 +129,29 @@ pub fn parse_scene_with_warnings(
     file_name: &str,
     base_dir: &Path,
 ) -> Result<(Scene, Vec<String>), SceneError> {
+    parse_scene_with_options(text, file_name, base_dir, &LoadOptions::default())
+        .map(|l| (l.scene, l.warnings))
+}
+
+/// Parses scene text under `opts`' limits, returning the scene, its loaders' warnings and
+/// the files it read. `max_scene_bytes` applies to `text` too.
+pub fn parse_scene_with_options(
+    text: &str,
+    file_name: &str,
+    base_dir: &Path,
+    opts: &LoadOptions,
+) -> Result<LoadedScene, SceneError> {
+    if text.len() as u64 > opts.max_scene_bytes {
+        return Err(SceneError {
+            file: file_name.to_owned(),
+            location: None,
+            message: format!(
+                "the scene is {} bytes, over the limit of {} bytes",
+                text.len(),
+                opts.max_scene_bytes
+            ),
+        });
+    }
     let src = Source {
         file: file_name,
         text,
@@ -121,10 +187,13 @@ pub fn parse_scene_with_warnings(
 
     let mut objects = Vec::new();
     let mut warnings = Vec::new();
+    let mut files = Vec::new();
     let mut ctx = ObjectContext {
         base_dir,
         materials: &mut materials,
         warnings: &mut warnings,
+        max_mesh_bytes: opts.max_mesh_bytes,
+        files: &mut files,
     };
     for t in top.tables("objects")? {
         objects.push(parse_object(&t, &mut ctx)?);
@@ -138,7 +207,11 @@ pub fn parse_scene_with_warnings(
         lights,
         objects,
     };
-    Ok((scene, warnings))
+    Ok(LoadedScene {
+        scene,
+        warnings,
+        files,
+    })
 }
 
 fn toml_error(src: Source<'_>, e: &toml::de::Error) -> SceneError {
@@ -168,9 +241,17 @@ fn camera(t: &TableReader<'_>) -> Result<Camera, SceneError> {
     let up = t.req_vec3("up")?;
     let fov_deg = t.req_number("fov")?;
     let at = |key: &str| t.get(key).map_or_else(|| t.span(), |v| v.span());
-    let w = (eye - look_at)
-        .try_normalize()
-        .ok_or_else(|| t.error(&at("look_at"), "look_at must differ from eye"))?;
+    if eye == look_at {
+        return Err(t.error(&at("look_at"), "look_at must differ from eye"));
+    }
+    // Within the number limits eye − look_at is finite and normal, so this cannot fail;
+    // kept as an error rather than a panic.
+    let w = (eye - look_at).try_normalize().ok_or_else(|| {
+        t.error(
+            &at("look_at"),
+            "the view direction eye − look_at cannot be normalised",
+        )
+    })?;
     if up.cross(w).try_normalize().is_none() {
         return Err(t.error(
             &at("up"),
@@ -180,7 +261,7 @@ fn camera(t: &TableReader<'_>) -> Result<Camera, SceneError> {
     if !(fov_deg > 0.0 && fov_deg < 180.0) {
         return Err(t.error(
             &at("fov"),
-            format!("fov must be between 0 and 180 degrees (exclusive), got {fov_deg}"),
+            format!("fov must be between 0 and 180 degrees (exclusive), got {}", fmt_number(fov_deg)),
         ));
     }
     Ok(Camera {
@@ -247,12 +328,12 @@ fn material(t: &TableReader<'_>) -> Result<Material, SceneError> {
         let span = t.get("shininess").map_or_else(|| t.span(), |v| v.span());
         return Err(t.error(
             &span,
-            format!("shininess must be >= 0, got {}", m.shininess),
+            format!("shininess must be >= 0, got {}", fmt_number(m.shininess)),
         ));
     }
     if m.ior <= 0.0 {
         let span = t.get("ior").map_or_else(|| t.span(), |v| v.span());
-        return Err(t.error(&span, format!("ior must be > 0, got {}", m.ior)));
+        return Err(t.error(&span, format!("ior must be > 0, got {}", fmt_number(m.ior))));
     }
     Ok(m)
 }

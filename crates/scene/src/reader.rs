@@ -5,7 +5,7 @@
 //! Invariant: every error names the dotted path of the value (`objects[2].radius`) and points
 //! at the key or value it is about; a missing key points at its table.
 
-use crate::error::{SceneError, Span};
+use crate::error::{fmt_number, SceneError, Span};
 use crate::node::{Key, Node};
 use glam::DVec3;
 use toml::Spanned;
@@ -240,21 +240,54 @@ impl<'a> TableReader<'a> {
     }
 }
 
-/// A finite number from an integer or float node.
+/// The largest magnitude a scene number may have. Geometry squares and multiplies its
+/// numbers (a sphere's r², a plane's n·p, the camera basis), so 10^30 keeps every product
+/// of a few of them far from overflow in f64.
+pub const MAX_MAGNITUDE: f64 = 1e30;
+/// The smallest non-zero magnitude a scene number may have: 10^-30, the mirror of
+/// [`MAX_MAGNITUDE`], so that squares and products stay normal numbers (subnormals and
+/// underflow to zero would turn a tiny radius into silent misses).
+pub const MIN_MAGNITUDE: f64 = 1e-30;
+
+/// A finite number from an integer or float node, zero or of magnitude in
+/// [[`MIN_MAGNITUDE`], [`MAX_MAGNITUDE`]].
 pub fn number(src: Source<'_>, path: &str, node: &Spanned<Node>) -> Result<f64, SceneError> {
-    match *node.get_ref() {
+    let x = match *node.get_ref() {
         // i64 -> f64 rounds beyond 2^53, which is far outside any useful coordinate.
-        Node::Integer(i) => Ok(i as f64),
-        Node::Float(x) if x.is_finite() => Ok(x),
-        Node::Float(x) => Err(src.error(
+        Node::Integer(i) => i as f64,
+        Node::Float(x) if x.is_finite() => x,
+        Node::Float(x) => {
+            return Err(src.error(
+                &node.span(),
+                format!("{path}: {x} is not allowed (numbers must be finite)"),
+            ))
+        }
+        ref other => {
+            return Err(src.error(
+                &node.span(),
+                format!("{path}: expected a number, found {}", other.type_name()),
+            ))
+        }
+    };
+    let shown = fmt_number(x);
+    if x.abs() > MAX_MAGNITUDE {
+        return Err(src.error(
             &node.span(),
-            format!("{path}: {x} is not allowed (numbers must be finite)"),
-        )),
-        ref other => Err(src.error(
-            &node.span(),
-            format!("{path}: expected a number, found {}", other.type_name()),
-        )),
+            format!("{path}: {shown} is out of range (the limit is ±1e30)"),
+        ));
     }
+    if x != 0.0 && x.abs() < MIN_MAGNITUDE {
+        let kind = if x.abs() < f64::MIN_POSITIVE {
+            "subnormal, "
+        } else {
+            ""
+        };
+        return Err(src.error(
+            &node.span(),
+            format!("{path}: {shown} is too small ({kind}non-zero numbers must be at least 1e-30 in magnitude)"),
+        ));
+    }
+    Ok(x)
 }
 
 fn array<'a>(

@@ -351,7 +351,7 @@ fn image_size_limit() {
 
 #[test]
 fn unknown_types() {
-    check(&edit("type = \"sphere\"", "type = \"cone\""), 16, 8, "objects[0]: unknown object type `cone` (expected one of: sphere, plane, triangle, polygon, box)");
+    check(&edit("type = \"sphere\"", "type = \"cone\""), 16, 8, "objects[0]: unknown object type `cone` (expected one of: sphere, plane, triangle, polygon, box, mesh)");
     check(
         &edit("type = \"point\"", "type = \"spot\""),
         12,

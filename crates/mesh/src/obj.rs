@@ -259,12 +259,10 @@ fn parse_with(
         mesh.normals = Some(normals);
     }
     if mesh.indices.is_empty() {
-        let what = if mesh.positions.is_empty() {
-            "the mesh has no vertices and no faces"
-        } else {
-            "the mesh has no faces"
-        };
-        warnings.push(format!("{}: {what}; every ray misses it", file.display()));
+        warnings.push(format!(
+            "{}: the mesh has no faces; every ray misses it",
+            file.display()
+        ));
     }
     mesh.warnings = warnings;
     mesh.validate(file)?;

@@ -9,7 +9,10 @@
 //! - [`scene`]: TOML scene files.
 //! - [`mesh`]: OBJ and PLY meshes.
 //! - [`svg`]: SVG input.
+//! - [`npy`]: NumPy `.npy` float arrays (the ray batches of `scanray rays`).
 #![forbid(unsafe_code)]
+
+pub mod npy;
 
 pub use scanray_mesh as mesh;
 pub use scanray_raster as raster;

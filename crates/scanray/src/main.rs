@@ -1,7 +1,8 @@
 //! The `scanray` command line. With no arguments it writes the built-in demo image
-//! `scanray-demo.png`. Every failure prints one line, `scanray: error: ...`, exits non-zero,
-//! and leaves no partly written output file (outputs are written to a temporary file in the
-//! same folder and renamed into place).
+//! `scanray-demo.png`. Every failure prints one line, `scanray: error: ...`, exits with
+//! status 1, and leaves no partly written output file (outputs are written to a temporary
+//! file in the same folder and renamed into place). Usage errors (an unknown option, a
+//! value that does not parse) are clap's: its message with the usage line, status 2.
 #![forbid(unsafe_code)]
 
 mod cli;
@@ -41,7 +42,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("scanray: error: {e}");
+            eprintln!("scanray: error: {}", cli::one_line(&e.to_string()));
             ExitCode::FAILURE
         }
     }

@@ -159,8 +159,85 @@ pub fn text_position(text: &str, offset: usize) -> (u32, u32) {
     (line as u32, col as u32)
 }
 
+/// The deepest element nesting accepted (the root `<svg>` is depth 1): usvg's own limit,
+/// checked here first, iteratively, so that deeper files fail with a message naming it
+/// instead of exhausting the stack in a recursive pass.
+pub const MAX_NESTING: usize = 1024;
+
+/// The most elements accepted: usvg's own limit, checked here first.
+pub const MAX_ELEMENTS: usize = 1_000_000;
+
+/// Counts element nesting in the raw text without building a tree: `<name` opens (unless
+/// the tag ends in `/>`), `</` closes; comments, CDATA, processing instructions, the
+/// DOCTYPE and quoted attribute values are skipped. Returns the byte offset of the first
+/// element deeper than `limit`, if any. Linear in the input, constant stack.
+fn too_deep(text: &[u8], limit: usize) -> Option<usize> {
+    let find = |from: usize, pat: &[u8]| {
+        text.get(from..)
+            .and_then(|t| t.windows(pat.len()).position(|w| w == pat))
+            .map(|p| from + p + pat.len())
+    };
+    let mut depth = 0usize;
+    let mut i = 0usize;
+    while let Some(p) = text.get(i..).and_then(|t| t.iter().position(|&b| b == b'<')) {
+        let at = i + p;
+        let rest = &text[at..];
+        i = if rest.starts_with(b"<!--") {
+            find(at + 4, b"-->")?
+        } else if rest.starts_with(b"<![CDATA[") {
+            find(at + 9, b"]]>")?
+        } else if rest.starts_with(b"<?") {
+            find(at + 2, b"?>")?
+        } else if rest.starts_with(b"<!") {
+            // DOCTYPE, with an optional [internal subset] whose entity values are quoted.
+            let mut j = at + 2;
+            let mut bracket = 0usize;
+            loop {
+                match *text.get(j)? {
+                    q @ (b'"' | b'\'') => j = at + 1 + find(j + 1, &[q])? - at - 1,
+                    b'[' => {
+                        bracket += 1;
+                        j += 1;
+                    }
+                    b']' => {
+                        bracket = bracket.saturating_sub(1);
+                        j += 1;
+                    }
+                    b'>' if bracket == 0 => break j + 1,
+                    _ => j += 1,
+                }
+            }
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            find(at + 2, b">")?
+        } else {
+            // A start tag: scan to its '>' outside quotes.
+            let mut j = at + 1;
+            let end = loop {
+                match *text.get(j)? {
+                    q @ (b'"' | b'\'') => j = find(j + 1, &[q])?,
+                    b'>' => break j,
+                    _ => j += 1,
+                }
+            };
+            if text[end - 1] != b'/' {
+                depth += 1;
+                if depth > limit {
+                    return Some(at);
+                }
+            }
+            end + 1
+        };
+    }
+    None
+}
+
 /// Parses `data` (SVG text, UTF-8) into a usvg tree, mapping errors to positions. The
-/// warnings list `<text>` elements, which usvg drops when built without text support.
+/// warnings list `<text>` elements, which usvg drops when built without text support, and
+/// geometry attributes holding numbers that are not finite or beyond f32 (which usvg drops
+/// or cannot draw). Elements nested deeper than [`MAX_NESTING`] or more than
+/// [`MAX_ELEMENTS`] of them are errors, and so is an `<svg>` with neither a `viewBox` nor
+/// both `width` and `height`.
 pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
     let text = std::str::from_utf8(data).map_err(|e| {
         let valid = &data[..e.valid_up_to()];
@@ -174,9 +251,18 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
             message: "the file is not valid UTF-8".into(),
         }
     })?;
+    if let Some(at) = too_deep(data, MAX_NESTING) {
+        let (line, column) = text_position(text, at);
+        return Err(SvgError::Syntax {
+            line,
+            column,
+            message: format!("elements are nested more than {MAX_NESTING} deep (the nesting limit)"),
+        });
+    }
     let xml_opt = usvg::roxmltree::ParsingOptions {
         allow_dtd: true,
-        ..Default::default()
+        // One more than usvg accepts, so that the limit is reported here by name.
+        nodes_limit: u32::try_from(MAX_ELEMENTS * 4).unwrap_or(u32::MAX),
     };
     let doc = usvg::roxmltree::Document::parse_with_options(text, xml_opt).map_err(|e| {
         let pos = e.pos();
@@ -188,18 +274,77 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
             message: msg.strip_suffix(&suffix).unwrap_or(&msg).to_string(),
         }
     })?;
-    let root_pos = text_position(text, doc.root_element().range().start);
-    let warnings = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .map(|n| {
+    let root = doc.root_element();
+    let root_pos = text_position(text, root.range().start);
+    // Entities can expand into elements the raw-text scan did not see: check the tree too.
+    // depth[id]: the element nesting of node `id` (document order visits parents first).
+    let mut depth: Vec<u32> = Vec::new();
+    let mut elements = 0usize;
+    for n in doc.descendants() {
+        let parent = n.parent().map_or(0, |p| depth[p.id().get_usize()]);
+        let d = parent + u32::from(n.is_element());
+        let id = n.id().get_usize();
+        if depth.len() <= id {
+            depth.resize(id + 1, 0);
+        }
+        depth[id] = d;
+        if n.is_element() {
+            elements += 1;
+        }
+        if d as usize > MAX_NESTING || elements > MAX_ELEMENTS {
             let (line, column) = text_position(text, n.range().start);
-            Warning {
+            let message = if d as usize > MAX_NESTING {
+                format!("elements are nested more than {MAX_NESTING} deep (the nesting limit)")
+            } else {
+                format!("more than {MAX_ELEMENTS} elements (the element limit)")
+            };
+            return Err(SvgError::Syntax {
+                line,
+                column,
+                message,
+            });
+        }
+    }
+    let has = |a: &str| root.attribute(a).is_some();
+    if root.has_tag_name("svg") && !has("viewBox") && !(has("width") && has("height")) {
+        let (line, column) = root_pos;
+        return Err(SvgError::Syntax {
+            line,
+            column,
+            message: "the <svg> element has no size: give width and height, or a viewBox"
+                .into(),
+        });
+    }
+    let mut warnings = Vec::new();
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        let position = Some(text_position(text, n.range().start));
+        if n.has_tag_name("text") {
+            warnings.push(Warning {
                 message: "<text> is not rendered (no text support)".into(),
-                position: Some((line, column)),
+                position,
+            });
+        }
+        for a in n.attributes() {
+            if !GEOMETRY_ATTRIBUTES.contains(&a.name()) {
+                continue;
             }
-        })
-        .collect();
+            if let Some(bad) = unrepresentable_number(a.value()) {
+                let id = n
+                    .attribute("id")
+                    .map(|id| format!(" id=\"{}\"", id.escape_debug()))
+                    .unwrap_or_default();
+                warnings.push(Warning {
+                    message: format!(
+                        "<{}{id}>: `{}` holds {bad}, which is not finite or beyond ±3.4e38; the element is not drawn as written",
+                        n.tag_name().name(),
+                        a.name()
+                    ),
+                    position,
+                });
+                break;
+            }
+        }
+    }
     let tree = usvg::Tree::from_xmltree(&doc, &usvg::Options::default()).map_err(|e| {
         let (line, column) = root_pos;
         let message = match e {
@@ -216,6 +361,56 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
         }
     })?;
     Ok((tree, warnings))
+}
+
+/// Attributes whose numbers become geometry (usvg stores them as f32).
+const GEOMETRY_ATTRIBUTES: &[&str] = &[
+    "d", "points", "x", "y", "width", "height", "cx", "cy", "r", "rx", "ry", "x1", "y1", "x2",
+    "y2", "transform", "viewBox", "stroke-width",
+];
+
+/// The first number-like token of `value` that is NaN, infinite, or finite in f64 but
+/// beyond f32's range, quoted for a message.
+fn unrepresentable_number(value: &str) -> Option<String> {
+    let b = value.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        let start = i;
+        if c.is_ascii_alphabetic() {
+            while i < b.len() && b[i].is_ascii_alphabetic() {
+                i += 1;
+            }
+            let word = &value[start..i];
+            let lower = word.to_ascii_lowercase();
+            if lower == "nan" || lower.starts_with("inf") {
+                return Some(format!("`{}`", word.escape_debug()));
+            }
+            continue;
+        }
+        if c.is_ascii_digit() || c == b'.' || c == b'-' || c == b'+' {
+            i += 1;
+            while i < b.len()
+                && (b[i].is_ascii_digit()
+                    || b[i] == b'.'
+                    || ((b[i] == b'e' || b[i] == b'E')
+                        && b.get(i + 1).is_some_and(|&n| n.is_ascii_digit() || n == b'-' || n == b'+')))
+            {
+                if b[i] == b'e' || b[i] == b'E' {
+                    i += 1; // the exponent's sign or first digit
+                }
+                i += 1;
+            }
+            if let Ok(x) = value[start..i].parse::<f64>() {
+                if !x.is_finite() || x.abs() > f64::from(f32::MAX) {
+                    return Some(format!("`{}`", &value[start..i]));
+                }
+            }
+            continue;
+        }
+        i += 1;
+    }
+    None
 }
 
 /// Renders an SVG document to a new canvas (transparent background). Returns the canvas

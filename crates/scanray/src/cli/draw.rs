@@ -1,9 +1,10 @@
-//! `scanray draw IN.svg -o OUT.png [--aa exact|ssaa4|none] [--width W] [--blend srgb|linear]`:
-//! renders an SVG
-//! with scanray's rasterizer (`scanray-svg`). Errors are one line (`IN:line:column: what`
+//! `scanray draw IN.svg -o OUT.png [--aa exact|ssaa4|none] [--width W] [--blend srgb|linear]
+//! [--max-svg-bytes N]`: renders an SVG (`-` reads it from standard input) with scanray's
+//! rasterizer (`scanray-svg`). The output must end in `.png` and must not be the input. Errors are one line (`IN:line:column: what`
 //! for syntax errors); the PNG is written atomically, so a failure leaves no output file.
 //! Skipped features (gradients, text, ...) are reported as warnings on stderr.
 
+use super::files::{check_output, read_input, MAX_SVG_BYTES};
 use super::output::write_atomic;
 use super::CliError;
 use scanray_raster::{Antialias, BlendSpace};
@@ -47,12 +48,22 @@ pub struct DrawArgs {
     /// Where antialiased edges and translucent paint are blended.
     #[arg(long, value_enum, default_value_t = BlendMode::Srgb)]
     pub blend: BlendMode,
+    /// The largest SVG file to read, in bytes.
+    #[arg(long, default_value_t = MAX_SVG_BYTES, value_name = "BYTES")]
+    pub max_svg_bytes: u64,
 }
 
 /// Runs `scanray draw`.
 pub fn run(args: DrawArgs) -> Result<(), CliError> {
     let name = args.input.display().to_string();
-    let data = std::fs::read(&args.input).map_err(|e| CliError(format!("{name}: {e}")))?;
+    let target = check_output(&args.output, &["png"], &[&args.input])?;
+    let data = read_input(
+        &args.input,
+        "SVG",
+        args.max_svg_bytes,
+        "--max-svg-bytes",
+        true,
+    )?;
     let opts = SvgOptions {
         aa: match args.aa {
             AaMode::Exact => Antialias::Exact,
@@ -68,8 +79,8 @@ pub fn run(args: DrawArgs) -> Result<(), CliError> {
     };
     let (canvas, warnings) = render_svg(&data, &opts).map_err(|e| CliError(e.with_file(&name)))?;
     for w in &warnings {
-        eprintln!("scanray: warning: {}", w.with_file(&name));
+        super::warn(&w.with_file(&name));
     }
     let png = canvas.encode_png()?;
-    write_atomic(&args.output, &png)
+    write_atomic(&target, &png)
 }

@@ -110,21 +110,16 @@ pub fn demo_canvas() -> Result<Canvas, CliError> {
 
 /// Runs `scanray raster-demo`.
 pub fn run(args: RasterDemoArgs) -> Result<(), CliError> {
+    let target = super::files::check_output(&args.output, &["png", "ppm"], &[] as &[&std::path::Path])?;
     let canvas = demo_canvas()?;
-    let ext = args
-        .output
+    let ppm = target
         .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase());
-    let bytes = match ext.as_deref() {
-        Some("ppm") => canvas.encode_ppm(),
-        Some("png") | None => canvas.encode_png()?,
-        Some(other) => {
-            return Err(CliError(format!(
-                "{}: unknown image extension .{other} (use .png or .ppm)",
-                args.output.display()
-            )))
-        }
+        .is_some_and(|e| e.eq_ignore_ascii_case("ppm"));
+    let bytes = if ppm {
+        canvas.encode_ppm()
+    } else {
+        canvas.encode_png()?
     };
-    super::output::write_atomic(&args.output, &bytes)?;
+    super::output::write_atomic(&target, &bytes)?;
     Ok(())
 }

@@ -7,9 +7,17 @@
 //! of 1.0 (occluded in `(0, ∞)`) or 0.0. Build and intersection times go to stderr, I/O
 //! excluded: the intersection time is the batch query call alone, without reading the rays
 //! or formatting and writing the hits. With `--stats`, the BVH statistics.
+//!
+//! Checked before any work: `--out` ends in `.npy` and is neither input; the mesh is a
+//! regular file within `--max-mesh-bytes`; the rays file's size is exactly what its header
+//! says (read through [`scanray::npy`]). Rays with a non-finite or zero direction warn.
 
+use super::files;
 use super::output::write_atomic;
 use super::CliError;
+use scanray::npy;
+use std::io::Read;
+use std::path::Path;
 use scanray_trace::accel::{mesh::pool, Accel, BuildOptions, Hit32, Ray32};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -35,43 +43,84 @@ pub struct RaysArgs {
     /// Print BVH statistics and SAH costs.
     #[arg(long)]
     pub stats: bool,
+    /// The largest mesh (or MTL) file to read, in bytes (default 4 GiB).
+    #[arg(long, value_name = "BYTES")]
+    pub max_mesh_bytes: Option<u64>,
 }
 
-fn read_rays(path: &PathBuf) -> Result<Vec<Ray32>, CliError> {
+/// Reads the rays: a regular file whose size is exactly what its header says (checked
+/// before the data is read), N×6 float32 or float64 in C order. Rays whose origin or
+/// direction is not finite, or whose direction is zero, are kept (they answer as misses)
+/// and counted in a warning.
+fn read_rays(path: &Path) -> Result<Vec<Ray32>, CliError> {
     let err = |e: &dyn std::fmt::Display| CliError(format!("{}: {e}", path.display()));
-    let bytes = std::fs::read(path).map_err(|e| err(&e))?;
-    let npy = npyz::NpyFile::new(&bytes[..]).map_err(|e| err(&e))?;
-    let shape = npy.shape().to_vec();
-    if shape.len() != 2 || shape[1] != 6 {
+    let mut f = std::fs::File::open(path).map_err(|e| err(&e))?;
+    let meta = f.metadata().map_err(|e| err(&e))?;
+    if !meta.is_file() {
+        return Err(err(
+            &"the ray file must be a regular file (devices, pipes and folders are refused)",
+        ));
+    }
+    let size = meta.len();
+    let mut prefix = Vec::new();
+    (&mut f)
+        .take(npy::MAX_HEADER_BYTES as u64 + 12)
+        .read_to_end(&mut prefix)
+        .map_err(|e| err(&e))?;
+    let header = npy::parse_npy_header(&prefix).map_err(|e| err(&e))?;
+    if header.shape.len() != 2 || header.shape[1] != 6 {
         return Err(err(&format!(
-            "expected an N×6 array, found shape {shape:?}"
+            "expected an N×6 array, found shape {:?}",
+            header.shape
         )));
     }
-    if npy.order() != npyz::Order::C {
+    if header.fortran_order {
         return Err(err(&"expected a C-ordered array (numpy's default)"));
     }
-    let data: Vec<f32> = match npy.dtype() {
-        npyz::DType::Plain(t) if t.type_char() == npyz::TypeChar::Float && t.size_field() == 4 => {
-            npy.into_vec::<f32>().map_err(|e| err(&e))?
-        }
-        npyz::DType::Plain(t) if t.type_char() == npyz::TypeChar::Float && t.size_field() == 8 => {
-            npy.into_vec::<f64>()
-                .map_err(|e| err(&e))?
-                .into_iter()
-                .map(|x| x as f32)
-                .collect()
-        }
-        d => {
-            return Err(err(&format!(
-                "expected float32 rays, found dtype {}",
-                d.descr()
-            )))
-        }
-    };
-    Ok(data
+    let expected = header.file_bytes();
+    if expected != u128::from(size) {
+        let data = u128::from(size).saturating_sub(header.data_offset as u128);
+        return Err(err(&if expected > u128::from(size) {
+            format!(
+                "the header says {} rays of {} ({} data bytes), but the file holds only {data}",
+                header.shape[0],
+                header.descr(),
+                header.data_bytes()
+            )
+        } else {
+            format!(
+                "{} trailing bytes after the {} data bytes the header describes",
+                u128::from(size) - expected,
+                header.data_bytes()
+            )
+        }));
+    }
+    drop(f);
+    let bytes = files::read_input(path, "ray file", size, "the .npy header", false)?;
+    let array = npy::parse_npy(&bytes).map_err(|e| err(&e))?;
+    let mut bad = 0usize;
+    let mut first_bad = None;
+    let rays: Vec<Ray32> = array
+        .values
         .chunks_exact(6)
-        .map(|r| Ray32::new([r[0], r[1], r[2]], [r[3], r[4], r[5]]))
-        .collect())
+        .enumerate()
+        .map(|(i, r)| {
+            let finite = r.iter().all(|x| x.is_finite());
+            if !finite || (r[3] == 0.0 && r[4] == 0.0 && r[5] == 0.0) {
+                bad += 1;
+                first_bad.get_or_insert(i);
+            }
+            Ray32::new([r[0], r[1], r[2]], [r[3], r[4], r[5]])
+        })
+        .collect();
+    if let Some(i) = first_bad {
+        super::warn(&format!(
+            "{}: {bad} of {} rays have a NaN or infinite origin or direction, or a zero direction (the first is row {i}); they are answered as misses",
+            path.display(),
+            rays.len()
+        ));
+    }
+    Ok(rays)
 }
 
 /// Largest primitive count whose ids (and the miss marker −1) are all exact in float32.
@@ -95,15 +144,16 @@ fn npy_bytes<T: npyz::AutoSerialize + Copy>(
 
 /// Runs `scanray rays`.
 pub fn run(args: RaysArgs) -> Result<(), CliError> {
-    let threads = args
-        .threads
+    let target = files::check_output(&args.out, &["npy"], &[&args.mesh, &args.rays])?;
+    let threads = files::threads(args.threads)?
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads == 0 {
-        return Err(CliError("--threads must be at least 1".into()));
-    }
-    let mesh = scanray_mesh::load(&args.mesh)?;
+    let max_mesh = args.max_mesh_bytes.unwrap_or(files::MAX_MESH_BYTES);
+    // The mesh must be a regular file under the limit (the loader checks again, the MTL
+    // files too); this check gives the message that names the flag.
+    check_mesh_file(&args.mesh, max_mesh)?;
+    let mesh = scanray_mesh::load_with_limit(&args.mesh, max_mesh)?;
     for w in &mesh.warnings {
-        eprintln!("scanray: warning: {w}");
+        super::warn(w);
     }
     let rays = read_rays(&args.rays)?;
     let pool = pool(threads).map_err(|e| CliError(e.to_string()))?;
@@ -192,5 +242,22 @@ pub fn run(args: RaysArgs) -> Result<(), CliError> {
         let narrow: Vec<f32> = data.iter().map(|&x| x as f32).collect();
         npy_bytes(&narrow, &shape)?
     };
-    write_atomic(&args.out, &bytes)
+    write_atomic(&target, &bytes)
+}
+
+fn check_mesh_file(path: &Path, max: u64) -> Result<(), CliError> {
+    let shown = path.display();
+    let meta = std::fs::metadata(path).map_err(|e| CliError(format!("{shown}: {e}")))?;
+    if !meta.is_file() {
+        return Err(CliError(format!(
+            "{shown}: the mesh must be a regular file (devices, pipes and folders are refused)"
+        )));
+    }
+    if meta.len() > max {
+        return Err(CliError(format!(
+            "{shown}: the mesh is {} bytes, over the limit of {max} bytes (raise it with --max-mesh-bytes)",
+            meta.len()
+        )));
+    }
+    Ok(())
 }

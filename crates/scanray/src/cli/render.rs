@@ -8,14 +8,19 @@
 //! - A progress bar is drawn on stderr only when stderr is a terminal and `--quiet` is not
 //!   given. Unless `--quiet`, one final line on stderr gives the size, the render time, the
 //!   rays cast and Mrays/s.
+//! - The scene may be `-` (standard input; then `-o` is required and relative mesh paths are
+//!   resolved against the current folder). It and the meshes it names must be regular files
+//!   within `--max-scene-bytes` / `--max-mesh-bytes`; the output must not be any of them.
+//! - `--threads` above 4 × the available cores is clamped, with a warning.
 //! - The file is written atomically: a failed run leaves no output file.
 
 use super::image_io::{encode, Format};
+use super::files::{self, check_output};
 use super::output::write_atomic;
 use super::CliError;
 use scanray_trace::render::{render, RenderOptions};
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -46,6 +51,12 @@ pub struct RenderArgs {
     /// No progress bar and no summary line.
     #[arg(short, long)]
     pub quiet: bool,
+    /// The largest scene file to read, in bytes (default 64 MiB).
+    #[arg(long, value_name = "BYTES")]
+    pub max_scene_bytes: Option<u64>,
+    /// The largest mesh (or MTL) file the scene may name, in bytes (default 4 GiB).
+    #[arg(long, value_name = "BYTES")]
+    pub max_mesh_bytes: Option<u64>,
 }
 
 /// Runs `scanray render`.
@@ -53,23 +64,54 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
     let start = Instant::now();
     let output = match (&args.output, &args.scene) {
         (Some(o), _) => o.clone(),
+        (None, Some(scene)) if scene == Path::new("-") => {
+            return Err(CliError(
+                "reading the scene from standard input (-) needs an output name (-o)".into(),
+            ))
+        }
         (None, Some(scene)) => {
             let stem = scene.file_stem().unwrap_or_default().to_string_lossy();
             PathBuf::from(format!("{stem}.png"))
         }
         (None, None) => PathBuf::from("scanray-demo.png"),
     };
+    let inputs: Vec<&Path> = args.scene.iter().map(PathBuf::as_path).collect();
+    let target = check_output(&output, &["png", "ppm", "pfm"], &inputs)?;
     let format = Format::from_path(&output)?;
-    if args.threads == Some(0) {
-        return Err(CliError("--threads must be at least 1".into()));
-    }
+    let threads = files::threads(args.threads)?;
+    let limits = scanray_scene::LoadOptions {
+        max_scene_bytes: args.max_scene_bytes.unwrap_or(files::MAX_SCENE_BYTES),
+        max_mesh_bytes: args.max_mesh_bytes.unwrap_or(files::MAX_MESH_BYTES),
+    };
 
     let (mut scene, warnings) = match &args.scene {
-        Some(path) => scanray_scene::load_scene_with_warnings(path)?,
+        Some(path) => {
+            let bytes = files::read_input(
+                path,
+                "scene",
+                limits.max_scene_bytes,
+                "--max-scene-bytes",
+                true,
+            )?;
+            let name = if path == Path::new("-") {
+                "<stdin>".to_owned()
+            } else {
+                path.display().to_string()
+            };
+            let text = scanray_scene::scene_text(&bytes, &name)?;
+            let base = match path.parent() {
+                Some(d) if path != Path::new("-") => d,
+                _ => Path::new(""),
+            };
+            let loaded = scanray_scene::parse_scene_with_options(text, &name, base, &limits)?;
+            // Mesh files are inputs too; they are known only once the scene is read.
+            files::check_not_input(&target, &loaded.files)?;
+            (loaded.scene, loaded.warnings)
+        }
         None => (scanray_scene::demo::demo_scene()?, Vec::new()),
     };
     for w in &warnings {
-        eprintln!("scanray: warning: {w}");
+        super::warn(w);
     }
     let im = &mut scene.image;
     im.width = args.width.unwrap_or(im.width);
@@ -96,7 +138,7 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
         }) as Arc<dyn Fn(u64, u64) + Send + Sync>
     });
     let opts = RenderOptions {
-        threads: args.threads,
+        threads,
         progress,
     };
 
@@ -107,7 +149,7 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
         bar.finish_and_clear();
     }
     let image = result?;
-    write_atomic(&output, &encode(&image, format)?)?;
+    write_atomic(&target, &encode(&image, format)?)?;
 
     if !args.quiet {
         let rays = image.stats.rays;

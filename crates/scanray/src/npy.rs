@@ -1,0 +1,303 @@
+//! Reading NumPy `.npy` float arrays (format versions 1.0, 2.0 and 3.0), for `scanray rays`.
+//!
+//! Layout: the magic `\x93NUMPY`, a major and minor version byte, the header length (u16
+//! little-endian for 1.0, u32 for 2.0 and 3.0), then the header, a Python dict literal such
+//! as `{'descr': '<f4', 'fortran_order': False, 'shape': (3, 6), }`, then the data.
+//!
+//! Invariants: [`parse_npy_header`] reads only the header, so that a caller can check the
+//! size the header implies against the file's size before reading the data; [`parse_npy`]
+//! accepts exactly that many data bytes (a short file and trailing bytes are both errors),
+//! so memory is bounded by the input's length whatever the header claims. Only `f4` and
+//! `f8` of either byte order are accepted; headers longer than [`MAX_HEADER_BYTES`] are
+//! refused.
+
+use std::fmt;
+
+/// The longest header accepted, in bytes (numpy writes fewer than 128 for 2D arrays).
+pub const MAX_HEADER_BYTES: usize = 1 << 16;
+
+/// Why an `.npy` could not be read; one line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NpyError(pub String);
+
+impl fmt::Display for NpyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for NpyError {}
+
+fn err<T>(m: impl Into<String>) -> Result<T, NpyError> {
+    Err(NpyError(m.into()))
+}
+
+/// What an `.npy` header says.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NpyHeader {
+    /// Byte offset of the data (magic, version, length field and header included).
+    pub data_offset: usize,
+    /// The array's shape.
+    pub shape: Vec<u64>,
+    /// Bytes per element: 4 (`f4`) or 8 (`f8`).
+    pub item_size: usize,
+    /// Big-endian data (`>`).
+    pub big_endian: bool,
+    /// Fortran (column-major) order.
+    pub fortran_order: bool,
+}
+
+impl NpyHeader {
+    /// The number of elements the shape implies, if it fits in `u64`.
+    pub fn elements(&self) -> Option<u64> {
+        self.shape.iter().try_fold(1u64, |a, &d| a.checked_mul(d))
+    }
+
+    /// The number of data bytes the header implies (as `u128`: it cannot overflow).
+    pub fn data_bytes(&self) -> u128 {
+        self.shape
+            .iter()
+            .fold(self.item_size as u128, |a, &d| a.saturating_mul(u128::from(d)))
+    }
+
+    /// The whole file size the header implies.
+    pub fn file_bytes(&self) -> u128 {
+        self.data_bytes().saturating_add(self.data_offset as u128)
+    }
+
+    /// `f4`/`f8` with the byte order, for messages (`<f4`).
+    pub fn descr(&self) -> String {
+        format!(
+            "{}f{}",
+            if self.big_endian { '>' } else { '<' },
+            self.item_size
+        )
+    }
+}
+
+/// A decoded float array: its shape and its values in file order (f8 narrowed to f32).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NpyArray {
+    /// The header.
+    pub header: NpyHeader,
+    /// The values, in the file's order.
+    pub values: Vec<f32>,
+}
+
+/// Parses the header at the start of `bytes` (which may hold only a prefix of the file).
+pub fn parse_npy_header(bytes: &[u8]) -> Result<NpyHeader, NpyError> {
+    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
+        return err("not a .npy file (no \\x93NUMPY magic)");
+    }
+    let (len, start) = match bytes[6] {
+        1 => (usize::from(u16::from_le_bytes([bytes[8], bytes[9]])), 10),
+        2 | 3 => {
+            let Some(b) = bytes.get(8..12) else {
+                return err("the file ends inside the header length");
+            };
+            (u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize, 12)
+        }
+        v => return err(format!("unsupported .npy version {v}.{}", bytes[7])),
+    };
+    if len > MAX_HEADER_BYTES {
+        return err(format!(
+            "the header is {len} bytes, over the limit of {MAX_HEADER_BYTES}"
+        ));
+    }
+    let Some(raw) = bytes.get(start..start + len) else {
+        return err(format!(
+            "the file ends inside the header ({len} bytes declared, {} present)",
+            bytes.len().saturating_sub(start)
+        ));
+    };
+    let text = std::str::from_utf8(raw)
+        .map_err(|_| NpyError("the header is not UTF-8 text".into()))?;
+    let dict = Dict::parse(text)?;
+    let descr = dict.descr.ok_or_else(|| NpyError("the header has no 'descr'".into()))?;
+    let (big_endian, item_size) = match descr.as_str() {
+        "<f4" | "=f4" => (false, 4),
+        "<f8" | "=f8" => (false, 8),
+        ">f4" => (true, 4),
+        ">f8" => (true, 8),
+        other => {
+            return err(format!(
+                "expected float32 or float64 data, found dtype '{}'",
+                other.escape_debug()
+            ))
+        }
+    };
+    Ok(NpyHeader {
+        data_offset: start + len,
+        shape: dict
+            .shape
+            .ok_or_else(|| NpyError("the header has no 'shape'".into()))?,
+        item_size,
+        big_endian,
+        fortran_order: dict
+            .fortran_order
+            .ok_or_else(|| NpyError("the header has no 'fortran_order'".into()))?,
+    })
+}
+
+/// Parses a whole `.npy` file of `f4` or `f8` values. The data must be exactly as long as
+/// the header's shape says.
+pub fn parse_npy(bytes: &[u8]) -> Result<NpyArray, NpyError> {
+    let header = parse_npy_header(bytes)?;
+    let have = (bytes.len() - header.data_offset) as u128;
+    let need = header.data_bytes();
+    if have < need {
+        return err(format!(
+            "the header says shape {:?} of {} ({need} data bytes), but the file holds only {have}",
+            header.shape,
+            header.descr()
+        ));
+    }
+    if have > need {
+        return err(format!(
+            "{} trailing bytes after the {need} data bytes the header describes",
+            have - need
+        ));
+    }
+    let data = &bytes[header.data_offset..];
+    let big = header.big_endian;
+    let values = if header.item_size == 4 {
+        data.chunks_exact(4)
+            .map(|c| {
+                let b = [c[0], c[1], c[2], c[3]];
+                if big {
+                    f32::from_be_bytes(b)
+                } else {
+                    f32::from_le_bytes(b)
+                }
+            })
+            .collect()
+    } else {
+        data.chunks_exact(8)
+            .map(|c| {
+                let b = [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]];
+                (if big {
+                    f64::from_be_bytes(b)
+                } else {
+                    f64::from_le_bytes(b)
+                }) as f32
+            })
+            .collect()
+    };
+    Ok(NpyArray { header, values })
+}
+
+/// The three keys of the header dict.
+#[derive(Default)]
+struct Dict {
+    descr: Option<String>,
+    fortran_order: Option<bool>,
+    shape: Option<Vec<u64>>,
+}
+
+impl Dict {
+    fn parse(text: &str) -> Result<Self, NpyError> {
+        let bad = |what: &str| NpyError(format!("malformed header: {what}"));
+        let t = text.trim_end_matches(['\n', ' ', '\0']).trim();
+        let inner = t
+            .strip_prefix('{')
+            .and_then(|s| s.strip_suffix('}'))
+            .ok_or_else(|| bad("not a {...} dict"))?;
+        let mut d = Dict::default();
+        let mut rest = inner.trim_start();
+        while !rest.is_empty() {
+            let (key, r) = quoted(rest).ok_or_else(|| bad("expected a quoted key"))?;
+            let r = r
+                .trim_start()
+                .strip_prefix(':')
+                .ok_or_else(|| bad("expected ':'"))?
+                .trim_start();
+            rest = match key {
+                "descr" => {
+                    let (v, r) = quoted(r).ok_or_else(|| bad("'descr' must be a string"))?;
+                    d.descr = Some(v.to_owned());
+                    r
+                }
+                "fortran_order" => {
+                    if let Some(r) = r.strip_prefix("True") {
+                        d.fortran_order = Some(true);
+                        r
+                    } else if let Some(r) = r.strip_prefix("False") {
+                        d.fortran_order = Some(false);
+                        r
+                    } else {
+                        return Err(bad("'fortran_order' must be True or False"));
+                    }
+                }
+                "shape" => {
+                    let r = r.strip_prefix('(').ok_or_else(|| bad("'shape' must be a tuple"))?;
+                    let end = r.find(')').ok_or_else(|| bad("unclosed 'shape' tuple"))?;
+                    let dims = r[..end]
+                        .split(',')
+                        .map(str::trim)
+                        .filter(|s| !s.is_empty())
+                        .map(|s| s.trim_end_matches('L').parse::<u64>())
+                        .collect::<Result<Vec<_>, _>>()
+                        .map_err(|_| bad("'shape' must hold non-negative integers"))?;
+                    d.shape = Some(dims);
+                    &r[end + 1..]
+                }
+                other => return Err(bad(&format!("unknown key '{}'", other.escape_debug()))),
+            };
+            rest = rest.trim_start();
+            rest = rest.strip_prefix(',').unwrap_or(rest).trim_start();
+        }
+        Ok(d)
+    }
+}
+
+/// A `'...'` or `"..."` string at the start of `s` and the text after it.
+fn quoted(s: &str) -> Option<(&str, &str)> {
+    let q = s.chars().next().filter(|&c| c == '\'' || c == '"')?;
+    let end = s[1..].find(q)? + 1;
+    Some((&s[1..end], &s[end + 1..]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn npy(header: &str, data: &[u8]) -> Vec<u8> {
+        let mut h = header.to_owned();
+        while (10 + h.len() + 1) % 64 != 0 {
+            h.push(' ');
+        }
+        h.push('\n');
+        let mut b = b"\x93NUMPY\x01\x00".to_vec();
+        b.extend_from_slice(&(h.len() as u16).to_le_bytes());
+        b.extend_from_slice(h.as_bytes());
+        b.extend_from_slice(data);
+        b
+    }
+
+    #[test]
+    fn reads_f4_and_f8_of_both_orders() {
+        let le: Vec<u8> = [1.5f32, -2.0].iter().flat_map(|x| x.to_le_bytes()).collect();
+        let a = parse_npy(&npy("{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), }", &le)).unwrap();
+        assert_eq!(a.values, [1.5, -2.0]);
+        assert_eq!(a.header.shape, [1, 2]);
+        let be: Vec<u8> = [1.5f64, -2.0].iter().flat_map(|x| x.to_be_bytes()).collect();
+        let a = parse_npy(&npy("{'shape': (2,), 'descr': '>f8', 'fortran_order': False}", &be)).unwrap();
+        assert_eq!(a.values, [1.5, -2.0]);
+    }
+
+    #[test]
+    fn short_long_and_huge_files_are_errors() {
+        let h = "{'descr': '<f4', 'fortran_order': False, 'shape': (1000000000000, 6), }";
+        let e = parse_npy(&npy(h, &[0; 24])).unwrap_err().0;
+        assert!(e.contains("24000000000000 data bytes") && e.contains("holds only 24"), "{e}");
+        let h = "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 1), }";
+        let e = parse_npy(&npy(h, &[0; 5])).unwrap_err().0;
+        assert!(e.contains("1 trailing bytes"), "{e}");
+        let e = parse_npy(&npy("{'descr': '<i4', 'fortran_order': False, 'shape': (1,), }", &[0; 4]))
+            .unwrap_err()
+            .0;
+        assert!(e.contains("'<i4'"), "{e}");
+        assert!(parse_npy(b"\x93NUMPY\x01\x00\xff").is_err());
+        assert!(parse_npy(b"").is_err());
+    }
+}

@@ -143,7 +143,9 @@ impl Element {
     }
 
     fn find(&self, names: &[&str]) -> Option<usize> {
-        self.props.iter().position(|p| names.contains(&p.name.as_str()))
+        self.props
+            .iter()
+            .position(|p| names.contains(&p.name.as_str()))
     }
 }
 
@@ -301,7 +303,9 @@ impl Body<'_> {
     fn error(&self, loc: Loc, message: String) -> MeshError {
         match loc {
             Loc::Line(l) => MeshError::new(self.file, Some(l), message),
-            Loc::Byte(b) => MeshError::new(self.file, None, format!("{message} (binary, byte {b})")),
+            Loc::Byte(b) => {
+                MeshError::new(self.file, None, format!("{message} (binary, byte {b})"))
+            }
         }
     }
 
@@ -366,7 +370,10 @@ impl Body<'_> {
         for (p, out) in el.props.iter().zip(values.iter_mut()) {
             let mut next = |ty: Scalar| -> Result<f64, MeshError> {
                 let tok = toks.next().ok_or_else(|| {
-                    self.error(loc, format!("{what}: too few values (property '{}')", p.name))
+                    self.error(
+                        loc,
+                        format!("{what}: too few values (property '{}')", p.name),
+                    )
                 })?;
                 ty.parse_token(tok).ok_or_else(|| {
                     self.error(
@@ -385,7 +392,10 @@ impl Body<'_> {
                     let n = next(count)?;
                     // Each item needs a token; the line bounds the count.
                     if n < 0.0 || n as usize > text.len() {
-                        return Err(self.error(loc, format!("{what}: list '{}' has a bad length {n}", p.name)));
+                        return Err(self.error(
+                            loc,
+                            format!("{what}: list '{}' has a bad length {n}", p.name),
+                        ));
                     }
                     for _ in 0..n as usize {
                         out.push(next(item)?);
@@ -424,7 +434,8 @@ impl Body<'_> {
                 Kind::Scalar(s) => out.push(take(s, &mut pos)?),
                 Kind::List { count, item } => {
                     let n = take(count, &mut pos)?;
-                    if n < 0.0 || (n as usize).saturating_mul(item.size()) > self.bytes.len() - pos {
+                    if n < 0.0 || (n as usize).saturating_mul(item.size()) > self.bytes.len() - pos
+                    {
                         return Err(self.error(
                             loc,
                             format!("{} {k}: list '{}' has a bad length {n}", el.name, p.name),
@@ -483,7 +494,10 @@ pub fn parse_ply(bytes: &[u8], file: &Path) -> Result<TriangleMesh, MeshError> {
                         return Err(MeshError::new(
                             file,
                             Some(el.line),
-                            format!("PLY header: vertex property '{}' is a list", el.props[i].name),
+                            format!(
+                                "PLY header: vertex property '{}' is a list",
+                                el.props[i].name
+                            ),
                         ));
                     }
                 }

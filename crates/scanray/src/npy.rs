@@ -55,9 +55,9 @@ impl NpyHeader {
 
     /// The number of data bytes the header implies (as `u128`: it cannot overflow).
     pub fn data_bytes(&self) -> u128 {
-        self.shape
-            .iter()
-            .fold(self.item_size as u128, |a, &d| a.saturating_mul(u128::from(d)))
+        self.shape.iter().fold(self.item_size as u128, |a, &d| {
+            a.saturating_mul(u128::from(d))
+        })
     }
 
     /// The whole file size the header implies.
@@ -110,10 +110,12 @@ pub fn parse_npy_header(bytes: &[u8]) -> Result<NpyHeader, NpyError> {
             bytes.len().saturating_sub(start)
         ));
     };
-    let text = std::str::from_utf8(raw)
-        .map_err(|_| NpyError("the header is not UTF-8 text".into()))?;
+    let text =
+        std::str::from_utf8(raw).map_err(|_| NpyError("the header is not UTF-8 text".into()))?;
     let dict = Dict::parse(text)?;
-    let descr = dict.descr.ok_or_else(|| NpyError("the header has no 'descr'".into()))?;
+    let descr = dict
+        .descr
+        .ok_or_else(|| NpyError("the header has no 'descr'".into()))?;
     let (big_endian, item_size) = match descr.as_str() {
         "<f4" | "=f4" => (false, 4),
         "<f8" | "=f8" => (false, 8),
@@ -229,7 +231,9 @@ impl Dict {
                     }
                 }
                 "shape" => {
-                    let r = r.strip_prefix('(').ok_or_else(|| bad("'shape' must be a tuple"))?;
+                    let r = r
+                        .strip_prefix('(')
+                        .ok_or_else(|| bad("'shape' must be a tuple"))?;
                     let end = r.find(')').ok_or_else(|| bad("unclosed 'shape' tuple"))?;
                     let dims = r[..end]
                         .split(',')
@@ -263,9 +267,8 @@ mod tests {
 
     fn npy(header: &str, data: &[u8]) -> Vec<u8> {
         let mut h = header.to_owned();
-        while (10 + h.len() + 1) % 64 != 0 {
-            h.push(' ');
-        }
+        let pad = (64 - (10 + h.len() + 1) % 64) % 64;
+        h.push_str(&" ".repeat(pad));
         h.push('\n');
         let mut b = b"\x93NUMPY\x01\x00".to_vec();
         b.extend_from_slice(&(h.len() as u16).to_le_bytes());
@@ -276,12 +279,26 @@ mod tests {
 
     #[test]
     fn reads_f4_and_f8_of_both_orders() {
-        let le: Vec<u8> = [1.5f32, -2.0].iter().flat_map(|x| x.to_le_bytes()).collect();
-        let a = parse_npy(&npy("{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), }", &le)).unwrap();
+        let le: Vec<u8> = [1.5f32, -2.0]
+            .iter()
+            .flat_map(|x| x.to_le_bytes())
+            .collect();
+        let a = parse_npy(&npy(
+            "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), }",
+            &le,
+        ))
+        .unwrap();
         assert_eq!(a.values, [1.5, -2.0]);
         assert_eq!(a.header.shape, [1, 2]);
-        let be: Vec<u8> = [1.5f64, -2.0].iter().flat_map(|x| x.to_be_bytes()).collect();
-        let a = parse_npy(&npy("{'shape': (2,), 'descr': '>f8', 'fortran_order': False}", &be)).unwrap();
+        let be: Vec<u8> = [1.5f64, -2.0]
+            .iter()
+            .flat_map(|x| x.to_be_bytes())
+            .collect();
+        let a = parse_npy(&npy(
+            "{'shape': (2,), 'descr': '>f8', 'fortran_order': False}",
+            &be,
+        ))
+        .unwrap();
         assert_eq!(a.values, [1.5, -2.0]);
     }
 
@@ -289,13 +306,19 @@ mod tests {
     fn short_long_and_huge_files_are_errors() {
         let h = "{'descr': '<f4', 'fortran_order': False, 'shape': (1000000000000, 6), }";
         let e = parse_npy(&npy(h, &[0; 24])).unwrap_err().0;
-        assert!(e.contains("24000000000000 data bytes") && e.contains("holds only 24"), "{e}");
+        assert!(
+            e.contains("24000000000000 data bytes") && e.contains("holds only 24"),
+            "{e}"
+        );
         let h = "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 1), }";
         let e = parse_npy(&npy(h, &[0; 5])).unwrap_err().0;
         assert!(e.contains("1 trailing bytes"), "{e}");
-        let e = parse_npy(&npy("{'descr': '<i4', 'fortran_order': False, 'shape': (1,), }", &[0; 4]))
-            .unwrap_err()
-            .0;
+        let e = parse_npy(&npy(
+            "{'descr': '<i4', 'fortran_order': False, 'shape': (1,), }",
+            &[0; 4],
+        ))
+        .unwrap_err()
+        .0;
         assert!(e.contains("'<i4'"), "{e}");
         assert!(parse_npy(b"\x93NUMPY\x01\x00\xff").is_err());
         assert!(parse_npy(b"").is_err());

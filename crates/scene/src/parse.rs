@@ -97,13 +97,12 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
 /// or material is missing), each one line `scene.toml:line:column: message`.
 pub fn load_scene_with_warnings(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
     let name = path.display().to_string();
-    let bytes = scanray_mesh::read_limited(path, MAX_SCENE_BYTES, "scene").map_err(|e| {
-        SceneError {
+    let bytes =
+        scanray_mesh::read_limited(path, MAX_SCENE_BYTES, "scene").map_err(|e| SceneError {
             file: name.clone(),
             location: None,
             message: format!("cannot read the scene: {}", e.message),
-        }
-    })?;
+        })?;
     let text = scene_text(&bytes, &name)?;
     let base = path.parent().unwrap_or_else(|| Path::new(""));
     parse_scene_with_warnings(text, &name, base)
@@ -223,8 +222,19 @@ fn toml_error(src: Source<'_>, e: &toml::de::Error) -> SceneError {
         .map(str::trim)
         .filter(|l| !l.is_empty())
         .collect();
-    src.error(&span, message.join(": "))
+    let message = message.join(": ");
+    if message == "recursion limit exceeded" {
+        // toml_edit's fixed nesting limit: say which limit, not just that one was hit.
+        return src.error(
+            &span,
+            format!("arrays and inline tables are nested more than {MAX_TOML_NESTING} deep (the nesting limit)"),
+        );
+    }
+    src.error(&span, message)
 }
+
+/// The deepest nesting of arrays and inline tables the TOML reader (toml_edit) accepts.
+pub const MAX_TOML_NESTING: usize = 80;
 
 /// A required top-level section.
 fn section<'a>(top: &TableReader<'a>, name: &str) -> Result<TableReader<'a>, SceneError> {
@@ -261,7 +271,10 @@ fn camera(t: &TableReader<'_>) -> Result<Camera, SceneError> {
     if !(fov_deg > 0.0 && fov_deg < 180.0) {
         return Err(t.error(
             &at("fov"),
-            format!("fov must be between 0 and 180 degrees (exclusive), got {}", fmt_number(fov_deg)),
+            format!(
+                "fov must be between 0 and 180 degrees (exclusive), got {}",
+                fmt_number(fov_deg)
+            ),
         ));
     }
     Ok(Camera {

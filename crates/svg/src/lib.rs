@@ -179,7 +179,10 @@ fn too_deep(text: &[u8], limit: usize) -> Option<usize> {
     };
     let mut depth = 0usize;
     let mut i = 0usize;
-    while let Some(p) = text.get(i..).and_then(|t| t.iter().position(|&b| b == b'<')) {
+    while let Some(p) = text
+        .get(i..)
+        .and_then(|t| t.iter().position(|&b| b == b'<'))
+    {
         let at = i + p;
         let rest = &text[at..];
         i = if rest.starts_with(b"<!--") {
@@ -256,7 +259,9 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
         return Err(SvgError::Syntax {
             line,
             column,
-            message: format!("elements are nested more than {MAX_NESTING} deep (the nesting limit)"),
+            message: format!(
+                "elements are nested more than {MAX_NESTING} deep (the nesting limit)"
+            ),
         });
     }
     let xml_opt = usvg::roxmltree::ParsingOptions {
@@ -311,8 +316,7 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
         return Err(SvgError::Syntax {
             line,
             column,
-            message: "the <svg> element has no size: give width and height, or a viewBox"
-                .into(),
+            message: "the <svg> element has no size: give width and height, or a viewBox".into(),
         });
     }
     let mut warnings = Vec::new();
@@ -365,8 +369,24 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
 
 /// Attributes whose numbers become geometry (usvg stores them as f32).
 const GEOMETRY_ATTRIBUTES: &[&str] = &[
-    "d", "points", "x", "y", "width", "height", "cx", "cy", "r", "rx", "ry", "x1", "y1", "x2",
-    "y2", "transform", "viewBox", "stroke-width",
+    "d",
+    "points",
+    "x",
+    "y",
+    "width",
+    "height",
+    "cx",
+    "cy",
+    "r",
+    "rx",
+    "ry",
+    "x1",
+    "y1",
+    "x2",
+    "y2",
+    "transform",
+    "viewBox",
+    "stroke-width",
 ];
 
 /// The first number-like token of `value` that is NaN, infinite, or finite in f64 but
@@ -394,7 +414,8 @@ fn unrepresentable_number(value: &str) -> Option<String> {
                 && (b[i].is_ascii_digit()
                     || b[i] == b'.'
                     || ((b[i] == b'e' || b[i] == b'E')
-                        && b.get(i + 1).is_some_and(|&n| n.is_ascii_digit() || n == b'-' || n == b'+')))
+                        && b.get(i + 1)
+                            .is_some_and(|&n| n.is_ascii_digit() || n == b'-' || n == b'+')))
             {
                 if b[i] == b'e' || b[i] == b'E' {
                     i += 1; // the exponent's sign or first digit

@@ -145,7 +145,9 @@ pub fn check_output(path: &Path, exts: &[&str], inputs: &[&Path]) -> Result<Path
         Err(e) => return Err(CliError(format!("{shown}: {e}"))),
         Ok(_) => {
             let meta = std::fs::metadata(path).map_err(|e| {
-                CliError(format!("{shown}: the output is a link that cannot be followed ({e})"))
+                CliError(format!(
+                    "{shown}: the output is a link that cannot be followed ({e})"
+                ))
             })?;
             if !meta.is_file() {
                 return Err(CliError(format!(

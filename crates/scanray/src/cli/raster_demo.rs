@@ -110,7 +110,8 @@ pub fn demo_canvas() -> Result<Canvas, CliError> {
 
 /// Runs `scanray raster-demo`.
 pub fn run(args: RasterDemoArgs) -> Result<(), CliError> {
-    let target = super::files::check_output(&args.output, &["png", "ppm"], &[] as &[&std::path::Path])?;
+    let target =
+        super::files::check_output(&args.output, &["png", "ppm"], &[] as &[&std::path::Path])?;
     let canvas = demo_canvas()?;
     let ppm = target
         .extension()

@@ -16,9 +16,9 @@ use super::files;
 use super::output::write_atomic;
 use super::CliError;
 use scanray::npy;
+use scanray_trace::accel::{mesh::pool, Accel, BuildOptions, Hit32, Ray32};
 use std::io::Read;
 use std::path::Path;
-use scanray_trace::accel::{mesh::pool, Accel, BuildOptions, Hit32, Ray32};
 use std::path::PathBuf;
 use std::time::Instant;
 

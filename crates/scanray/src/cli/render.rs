@@ -14,8 +14,8 @@
 //! - `--threads` above 4 × the available cores is clamped, with a warning.
 //! - The file is written atomically: a failed run leaves no output file.
 
-use super::image_io::{encode, Format};
 use super::files::{self, check_output};
+use super::image_io::{encode, Format};
 use super::output::write_atomic;
 use super::CliError;
 use scanray_trace::render::{render, RenderOptions};
@@ -105,7 +105,7 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
             };
             let loaded = scanray_scene::parse_scene_with_options(text, &name, base, &limits)?;
             // Mesh files are inputs too; they are known only once the scene is read.
-            files::check_not_input(&target, &loaded.files)?;
+            files::check_not_input(&output, &loaded.files)?;
             (loaded.scene, loaded.warnings)
         }
         None => (scanray_scene::demo::demo_scene()?, Vec::new()),
@@ -137,10 +137,7 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
             bar.set_position(done);
         }) as Arc<dyn Fn(u64, u64) + Send + Sync>
     });
-    let opts = RenderOptions {
-        threads,
-        progress,
-    };
+    let opts = RenderOptions { threads, progress };
 
     let t0 = Instant::now();
     let result = render(&scene, &opts);

@@ -197,7 +197,7 @@ fn too_deep(text: &[u8], limit: usize) -> Option<usize> {
             let mut bracket = 0usize;
             loop {
                 match *text.get(j)? {
-                    q @ (b'"' | b'\'') => j = at + 1 + find(j + 1, &[q])? - at - 1,
+                    q @ (b'"' | b'\'') => j = find(j + 1, &[q])?,
                     b'[' => {
                         bracket += 1;
                         j += 1;

@@ -167,6 +167,10 @@ pub const MAX_NESTING: usize = 1024;
 /// The most elements accepted: usvg's own limit, checked here first.
 pub const MAX_ELEMENTS: usize = 1_000_000;
 
+/// The most XML nodes (elements, text, comments, ...) roxmltree may build: room for
+/// [`MAX_ELEMENTS`] elements with text between them, and a bound on the tree's memory.
+const XML_NODES: usize = 4 * MAX_ELEMENTS;
+
 /// Counts element nesting in the raw text without building a tree: `<name` opens (unless
 /// the tag ends in `/>`), `</` closes; comments, CDATA, processing instructions, the
 /// DOCTYPE and quoted attribute values are skipped. Returns the byte offset of the first
@@ -266,12 +270,15 @@ pub fn parse(data: &[u8]) -> Result<(usvg::Tree, Vec<Warning>), SvgError> {
     }
     let xml_opt = usvg::roxmltree::ParsingOptions {
         allow_dtd: true,
-        // One more than usvg accepts, so that the limit is reported here by name.
-        nodes_limit: u32::try_from(MAX_ELEMENTS * 4).unwrap_or(u32::MAX),
+        nodes_limit: XML_NODES as u32,
     };
     let doc = usvg::roxmltree::Document::parse_with_options(text, xml_opt).map_err(|e| {
         let pos = e.pos();
-        let msg = e.to_string();
+        let msg = if matches!(e, usvg::roxmltree::Error::NodesLimitReached) {
+            format!("more than {XML_NODES} XML nodes (the node limit)")
+        } else {
+            e.to_string()
+        };
         let suffix = format!(" at {pos}");
         SvgError::Syntax {
             line: pos.row,

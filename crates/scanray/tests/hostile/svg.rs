@@ -153,3 +153,14 @@ fn control_characters_in_ids_are_escaped() {
     assert_eq!(out.stderr.lines().count(), 1, "{}", out.stderr);
     let _ = SVG;
 }
+
+#[test]
+fn too_many_elements_name_the_element_limit() {
+    let dir = scratch("svg-many");
+    put(&dir, "in.svg", nested("<g/>", "", 1_000_001, ("", "")));
+    run(&dir, &["draw", "in.svg", "-o", "out.png"]).error(&[
+        "in.svg:1:",
+        "more than 1000000 elements (the element limit)",
+    ]);
+    only(&dir, &["in.svg"]);
+}

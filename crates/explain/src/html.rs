@@ -1,0 +1,94 @@
+//! The replay page: one self-contained HTML file (inline CSS, JS and SVG; no network) that
+//! embeds the JSON trace and replays it step by step with vanilla JS (`page.js`).
+//!
+//! Invariant: the page renders only from the embedded trace, so what it shows is the trace;
+//! the JSON is embedded with `<` escaped as `\u003c`, so no string in it can close the
+//! script element.
+
+use crate::{ExplainError, Trace};
+
+/// The most pixels the page's grid shows on a side.
+pub const MAX_GRID: i64 = 256;
+
+const TEMPLATE: &str = include_str!("page.html");
+const CSS: &str = include_str!("page.css");
+const JS: &str = include_str!("page.js");
+
+/// The bounding box `[x0, y0, x1, y1]` (inclusive) of what the page draws.
+fn extent(t: &Trace) -> [i64; 4] {
+    let mut pts: Vec<[i64; 2]> = t
+        .pixels()
+        .iter()
+        .map(|p| [p[0] as i64, p[1] as i64])
+        .collect();
+    match t {
+        Trace::Line(l) => {
+            pts.push([l.p0[0] as i64, l.p0[1] as i64]);
+            pts.push([l.p1[0] as i64, l.p1[1] as i64]);
+        }
+        Trace::Polygon(p) => {
+            for v in &p.vertices {
+                pts.push([v[0].floor() as i64, v[1].floor() as i64]);
+                pts.push([v[0].ceil() as i64, v[1].ceil() as i64]);
+            }
+        }
+        Trace::Circle(c) => {
+            let r = c.r as i64;
+            pts.push([c.center[0] as i64 - r, c.center[1] as i64 - r]);
+            pts.push([c.center[0] as i64 + r, c.center[1] as i64 + r]);
+        }
+        Trace::Ellipse(e) => {
+            pts.push([
+                e.center[0] as i64 - e.a as i64,
+                e.center[1] as i64 - e.b as i64,
+            ]);
+            pts.push([
+                e.center[0] as i64 + e.a as i64,
+                e.center[1] as i64 + e.b as i64,
+            ]);
+        }
+    }
+    let mut b = [i64::MAX, i64::MAX, i64::MIN, i64::MIN];
+    for p in pts {
+        b = [
+            b[0].min(p[0]),
+            b[1].min(p[1]),
+            b[2].max(p[0]),
+            b[3].max(p[1]),
+        ];
+    }
+    b
+}
+
+/// The replay page for `t`. Errors when the grid would exceed [`MAX_GRID`] on a side.
+pub fn render(t: &Trace) -> Result<String, ExplainError> {
+    let b = extent(t);
+    let (w, h) = (b[2] - b[0] + 1, b[3] - b[1] + 1);
+    if w > MAX_GRID || h > MAX_GRID {
+        return Err(ExplainError::TooLarge(format!(
+            "the replay page shows at most {MAX_GRID}×{MAX_GRID} pixels; this trace spans {w}×{h} \
+             (use --format text or json)"
+        )));
+    }
+    let json = serde_json::to_string(t)
+        .expect("trace serialises")
+        .replace('<', "\\u003c");
+    let title = match t {
+        Trace::Line(l) => format!(
+            "midpoint line ({}, {}) → ({}, {})",
+            l.p0[0], l.p0[1], l.p1[0], l.p1[1]
+        ),
+        Trace::Circle(c) => format!("midpoint circle r = {}", c.r),
+        Trace::Ellipse(e) => format!("midpoint ellipse a = {}, b = {}", e.a, e.b),
+        Trace::Polygon(p) => format!("scan-line fill ({} vertices, {})", p.vertices.len(), p.rule),
+    };
+    Ok(TEMPLATE
+        .replace("{{TITLE}}", &title)
+        .replace("{{CSS}}", CSS)
+        .replace("{{JS}}", JS)
+        .replace(
+            "{{EXTENT}}",
+            &format!("[{},{},{},{}]", b[0], b[1], b[2], b[3]),
+        )
+        .replace("{{TRACE}}", &json))
+}

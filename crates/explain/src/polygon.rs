@@ -371,7 +371,7 @@ pub fn explain_polygon(
                     w.first += 1;
                     w.x_first = w.x_first + w.inv_slope;
                     notes.push(format!(
-                        "v{} ({}, {}): {} ends here and {} continues upward: {} starts one scan line later, at y = {} with x = {} + {} = {}",
+                        "v{} ({}, {}): {} ends here and {} continues upward: {} starts one scan line later, at y = {} with x = {} {} {} = {}",
                         i + 1,
                         v[0].mixed(),
                         v[1].mixed(),
@@ -380,7 +380,8 @@ pub fn explain_polygon(
                         name(work[up].index),
                         work[up].first,
                         work[up].lo[0].mixed(),
-                        work[up].inv_slope.mixed(),
+                        if work[up].inv_slope < Frac::int(0) { "−" } else { "+" },
+                        (if work[up].inv_slope < Frac::int(0) { Frac::int(0) - work[up].inv_slope } else { work[up].inv_slope }).mixed(),
                         work[up].x_first.mixed()
                     ));
                 }

@@ -435,7 +435,12 @@ fn polygon_scanray_mode_equals_polygon_spans() {
             .collect();
         for rule in [FillRule::NonZero, FillRule::EvenOdd] {
             let t = explain_polygon(&v, rule, PolygonMode::Scanray).unwrap();
-            let lib = polygon_spans(std::slice::from_ref(&v), rule, Rect::new(-100, -100, 100, 100)).unwrap();
+            let lib = polygon_spans(
+                std::slice::from_ref(&v),
+                rule,
+                Rect::new(-100, -100, 100, 100),
+            )
+            .unwrap();
             let ours: Vec<(i32, i32, i32)> = t.spans.iter().map(|s| (s.y, s.x0, s.x1)).collect();
             let lib: Vec<(i32, i32, i32)> = lib.iter().map(|s| (s.y, s.x0, s.x1)).collect();
             assert_eq!(ours, lib, "case {case}");

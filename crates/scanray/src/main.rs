@@ -27,6 +27,8 @@ enum Command {
     Render(cli::render::RenderArgs),
     /// Batch ray queries against a mesh: rays.npy (N×6 float32) in, hits.npy (N×4) out.
     Rays(cli::rays::RaysArgs),
+    /// The raster algorithms step by step: text tables, JSON or an HTML replay page.
+    Explain(cli::explain::ExplainArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +39,7 @@ fn main() -> ExitCode {
         Some(Command::Draw(a)) => cli::draw::run(a),
         Some(Command::Render(a)) => cli::render::run(a),
         Some(Command::Rays(a)) => cli::rays::run(a),
+        Some(Command::Explain(a)) => cli::explain::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

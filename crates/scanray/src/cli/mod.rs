@@ -1,6 +1,7 @@
 //! Subcommands. Only this layer prints, and only this layer writes files.
 
 pub mod draw;
+pub mod explain;
 pub mod image_io;
 pub mod output;
 pub mod raster_demo;

@@ -231,7 +231,7 @@
   const slider = $("step-slider");
   slider.max = String(steps.length - 1);
   slider.setAttribute("aria-valuemax", String(steps.length - 1));
-  $("step-count").textContent = String(steps.length);
+  $("step-count").textContent = String(steps.length - 1);
   const rows = Array.from(document.querySelectorAll("#steps-table tbody tr"));
 
   function setStep(k) {
@@ -303,7 +303,7 @@
     }
     b.setAttribute("aria-pressed", on ? "true" : "false");
     b.setAttribute("aria-label", on ? "Pause" : "Play");
-    b.textContent = on ? "\u23F8 Pause" : "\u25B6 Play";
+    b.textContent = on ? "\u275A\u275A Pause" : "\u25B6 Play";
   }
   $("btn-next").addEventListener("click", () => setStep(cur + 1));
   $("btn-prev").addEventListener("click", () => setStep(cur - 1));

@@ -203,7 +203,7 @@
   const summary = {
     line: (s) => {
       if (s.d === null) return `Step ${s.i}: pixel (${s.x}, ${s.y}), the end point.`;
-      const why = s.d < 0 ? "the line passes above the midpoint" : s.d > 0 ? "the line passes below the midpoint" : "a tie: the line passes through the midpoint";
+      const why = s.d < 0 ? "the line passes the midpoint on its NE side (above it, in the lecture's y-up frame)" : s.d > 0 ? "the line passes the midpoint on its E side (below it, in the lecture's y-up frame)" : "a tie: the line passes through the midpoint";
       return `Step ${s.i}: pixel (${s.x}, ${s.y}). d = 2·f(X+1, Y+½) = ${signed(s.d)} ${sign(s.d)}: ${why}, so ${s.choice}; d += ${signed(s.added)}.` + (s.tie ? " " + s.tie + "." : "");
     },
     circle: (s) => `Step ${s.i}: octant pixel (${s.x}, ${s.y}) and its images. d = 4F(x+1, y−½) = ${signed(s.d)} ${s.d <= 0 ? "≤ 0: midpoint inside, E, d += ΔE = " + s.delta_e : "> 0: midpoint outside, SE, d += ΔSE = " + s.delta_se}` + (s.last ? "; then x > y: the octant is done." : "."),

@@ -51,7 +51,10 @@ fn try_it_commands(readme: &str) -> Vec<String> {
         .find("Try it")
         .expect("README has a \"Try it\" paragraph");
     let rest = &readme[start..];
-    let open = rest.find("```sh\n").expect("a ```sh block after \"Try it\"") + 6;
+    let open = rest
+        .find("```sh\n")
+        .expect("a ```sh block after \"Try it\"")
+        + 6;
     let close = rest[open..].find("```").expect("the block is closed") + open;
     rest[open..close]
         .lines()
@@ -111,6 +114,13 @@ fn readme_try_it_commands_run_as_written() {
 fn shell_words_honours_quotes() {
     assert_eq!(
         shell_words(r#"scanray explain polygon "0,0 4,0 2,3" --rule evenodd"#),
-        vec!["scanray", "explain", "polygon", "0,0 4,0 2,3", "--rule", "evenodd"]
+        vec![
+            "scanray",
+            "explain",
+            "polygon",
+            "0,0 4,0 2,3",
+            "--rule",
+            "evenodd"
+        ]
     );
 }

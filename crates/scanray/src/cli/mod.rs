@@ -3,6 +3,7 @@
 //! material names) cannot break the line or reach the terminal as a control sequence.
 
 pub mod draw;
+pub mod explain;
 pub mod files;
 pub mod image_io;
 pub mod output;

@@ -1,4 +1,4 @@
-//! Fuzz the triangle BVH (`scanray_trace::accel::Accel`): a mesh of up to 96 triangles whose
+//! Fuzz the triangle BVH (`scanray_trace::Accel`): a mesh of up to 96 triangles whose
 //! vertices come from a small integer grid (so shared vertices and edges, slivers,
 //! degenerate and axis-parallel triangles are common) and up to 32 rays, some of them
 //! aimed exactly at grid points. Building never panics; every query agrees with brute force
@@ -9,8 +9,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use scanray_trace::accel::triangle::{intersect_triangle, RayPre};
-use scanray_trace::accel::{Accel, BuildOptions};
+use scanray_trace::{intersect_triangle32, RayPre};
+use scanray_trace::{Accel, BuildOptions};
 
 #[path = "grid_mesh.rs"]
 mod grid_mesh;
@@ -37,7 +37,7 @@ fuzz_target!(|data: &[u8]| {
         let mut want = f32::INFINITY;
         for tri in &indices {
             let [a, b, c] = tri.map(|k| positions[k as usize]);
-            if let Some(h) = intersect_triangle(&pre, a, b, c, ray.t_min, want.min(ray.t_max)) {
+            if let Some(h) = intersect_triangle32(&pre, a, b, c, ray.t_min, want.min(ray.t_max)) {
                 want = h.t;
             }
         }

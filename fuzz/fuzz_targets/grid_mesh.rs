@@ -2,7 +2,7 @@
 // input format. The trace crate's `bvh_brute_force` test includes this file to replay saved
 // inputs and to build seeded meshes of the same kind, so the two cannot drift apart.
 
-use scanray_trace::accel::Ray32;
+use scanray_trace::Ray32;
 
 /// One of 16 grid values per axis, scaled so that some products are inexact.
 pub fn coord(b: u8) -> f32 {

@@ -6,7 +6,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray::trace::accel::{Accel, Ray32};
+use scanray::trace::{Accel, Ray32};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

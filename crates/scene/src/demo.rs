@@ -3,7 +3,7 @@
 //! `examples/scenes/demo.toml`, embedded so that the binary needs no files.
 
 use crate::{parse_scene, SceneError};
-use scanray_trace::scene::Scene;
+use scanray_trace::Scene;
 use std::path::Path;
 
 /// The demo scene's TOML text.

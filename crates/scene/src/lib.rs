@@ -1,4 +1,4 @@
-//! `scanray-scene`: reads TOML scene files into [`scanray_trace::scene::Scene`].
+//! `scanray-scene`: reads TOML scene files into [`scanray_trace::Scene`].
 //!
 //! The format is documented key by key in `docs/render.md`. Every error is a
 //! [`SceneError`] whose `Display` is one line, `file:line:column: message`, pointing at the

@@ -12,9 +12,9 @@
 
 use crate::error::SceneError;
 use crate::reader::TableReader;
-use scanray_trace::scene::{Material, Object};
-use scanray_trace::shape::{AxisBox, Plane, Polygon, ShapeError, Sphere, Triangle};
 use scanray_trace::Shape;
+use scanray_trace::{AxisBox, Plane, Polygon, ShapeError, Sphere, Triangle};
+use scanray_trace::{Material, Object};
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;

@@ -13,13 +13,13 @@ use crate::node::Node;
 use crate::objects::{parse_object, Materials, ObjectContext};
 use crate::reader::{Source, TableReader};
 use glam::DVec3;
-use scanray_trace::scene::{Camera, ImageSettings, Light, Material, Scene, World};
+use scanray_trace::{Camera, ImageSettings, Light, Material, Scene, World};
 use std::path::Path;
 use toml::Spanned;
 
 /// The largest image, in pixels (width × height): 2^26, an 8192 × 8192 image, whose
 /// linear float buffer is 768 MiB.
-pub const MAX_PIXELS: u64 = scanray_trace::render::MAX_PIXELS;
+pub const MAX_PIXELS: u64 = scanray_trace::MAX_PIXELS;
 /// The largest number of samples per pixel.
 pub const MAX_SAMPLES: u32 = 1 << 16;
 /// The largest `max_depth` (reflection and refraction recursion).

@@ -3,8 +3,8 @@
 
 use scanray_scene::demo::demo_scene;
 use scanray_scene::parse_scene;
-use scanray_trace::scene::{Light, Material};
 use scanray_trace::{DVec3, Ray};
+use scanray_trace::{Light, Material};
 use std::path::Path;
 
 const FULL: &str = r#"

@@ -17,7 +17,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_trace::accel::{Accel, Ray32};
+use scanray_trace::{Accel, Ray32};
 use std::path::PathBuf;
 
 fn mesh_path() -> PathBuf {

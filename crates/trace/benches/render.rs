@@ -4,7 +4,7 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use scanray_trace::render::{render, RenderOptions};
+use scanray_trace::{render, RenderOptions};
 
 #[path = "../tests/common/mod.rs"]
 mod common;

@@ -2,50 +2,7 @@
 //! loads a mesh and an N×6 f32 .npy of rays, builds, and runs the serial batch query
 //! `reps` times, printing the best. With a fifth argument `count`, it also prints work
 //! counts of the closest-hit traversal (nodes, packets, entered children per ray).
-use scanray_trace::accel::bvh8::{leaf_range, Bvh8, LEAF};
-use scanray_trace::accel::simd::Scalar8;
-use scanray_trace::accel::slab::{TravRay, SLAB_SCALE};
-use scanray_trace::accel::triangle::RayPre;
-use scanray_trace::accel::{Accel, BuildOptions, Ray32};
-
-/// Work counts of `Bvh8::intersect_with`'s algorithm (same order, same culling) for one
-/// ray: (node tests, packet tests, children entered, histogram of entered per node).
-fn count(b: &Bvh8, ray: &Ray32, w: &mut [u64; 12]) {
-    let (Some(root), Some(tr)) = (b.root, TravRay::new(ray)) else {
-        return;
-    };
-    let pre = RayPre::new(ray.origin, ray.dir);
-    let mut t_max = ray.t_max;
-    let mut stack: Vec<(u32, f32)> = vec![(root, ray.t_min)];
-    while let Some((cur, t)) = stack.pop() {
-        if t > t_max * SLAB_SCALE {
-            continue;
-        }
-        if cur & LEAF == 0 {
-            let n = &b.nodes[cur as usize];
-            let (mask, tn) = n.test::<Scalar8>(&tr, ray.t_min, t_max);
-            w[0] += 1;
-            w[2] += u64::from(mask.count_ones());
-            w[3 + mask.count_ones() as usize] += 1;
-            let mut c: Vec<(u32, f32)> = (0..8)
-                .filter(|&i| mask >> i & 1 != 0)
-                .map(|i| (n.child[i], tn[i]))
-                .collect();
-            c.sort_by(|a, b| b.1.total_cmp(&a.1));
-            stack.extend(c);
-        } else {
-            for p in &b.tris[leaf_range(cur)] {
-                w[1] += 1;
-                let (mask, ts, ..) = p.intersect::<Scalar8>(&pre, ray.t_min, t_max);
-                for (i, &t) in ts.iter().enumerate() {
-                    if mask >> i & 1 != 0 && t < t_max {
-                        t_max = t;
-                    }
-                }
-            }
-        }
-    }
-}
+use scanray_trace::{Accel, BuildOptions, Ray32};
 use std::time::Instant;
 
 fn main() {
@@ -90,17 +47,14 @@ fn main() {
     eprintln!("build {:.2} ms", t.elapsed().as_secs_f64() * 1e3);
     eprintln!("{}", accel.stats().unwrap());
     if a.get(5).is_some_and(|s| s == "count") {
-        let mut w = [0u64; 12];
-        for r in &rays {
-            count(accel.wide(), r, &mut w);
-        }
+        let w = accel.traversal_work(&rays);
         let n = rays.len() as f64;
         println!(
             "per ray: {:.3} nodes, {:.3} packets, {:.3} entered children; nodes entering 0..8: {:?}",
-            w[0] as f64 / n,
-            w[1] as f64 / n,
-            w[2] as f64 / n,
-            &w[3..]
+            w.nodes as f64 / n,
+            w.packets as f64 / n,
+            w.entered as f64 / n,
+            w.entered_per_node
         );
     }
     // On-CPU time of this thread (ns, from /proc/self/schedstat): insensitive to the time

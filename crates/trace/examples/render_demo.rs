@@ -4,7 +4,7 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use scanray_trace::render::{render, RenderOptions};
+use scanray_trace::{render, RenderOptions};
 
 fn main() {
     let a: Vec<u32> = std::env::args()

@@ -1,5 +1,6 @@
 //! Errors of the renderer: invalid scenes that the shape constructors cannot catch.
 
+use crate::pool::PoolError;
 use std::fmt;
 
 /// The largest image the renderer accepts, in pixels (8192 × 8192).
@@ -36,7 +37,7 @@ pub enum TraceError {
     /// A material or world colour/coefficient is NaN or infinite.
     NonFinite(&'static str),
     /// The thread pool could not be built.
-    ThreadPool(String),
+    ThreadPool(PoolError),
 }
 
 impl fmt::Display for TraceError {

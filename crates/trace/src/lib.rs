@@ -10,17 +10,17 @@
 //! # The rendering contract
 //! Students compare their own ray tracers against this one, so the model is fixed here.
 //!
-//! **Camera** ([`camera`]). w = normalize(eye − look_at), u = normalize(up × w), v = w × u,
+//! **Camera** ([`CameraFrame`]). w = normalize(eye − look_at), u = normalize(up × w), v = w × u,
 //! h = tan(fov/2) (fov vertical), aspect = width/height. Pixel (i, j) has column i from the
 //! left and row j from the top; with sample offset (sx, sy) ∈ [0,1)²,
 //! a = (2(i+sx)/width − 1)·h·aspect, b = (1 − 2(j+sy)/height)·h, and the camera ray starts
 //! at the eye with direction normalize(a·u + b·v − w).
 //!
-//! **Pixels** ([`sample`]). A pixel is the mean of its samples. One sample sits at (½, ½);
+//! **Pixels** ([`SamplePattern`]). A pixel is the mean of its samples. One sample sits at (½, ½);
 //! n = m² samples are an m × m jittered grid; other n are jittered n-rooks. The jitter comes
 //! from SplitMix64 seeded by (i, j, sample), so images are bit-identical for any thread count.
 //!
-//! **Shading** ([`shade`]). At the closest hit P (t > 0) with unit normal N flipped so that
+//! **Shading** ([`Tracer`]). At the closest hit P (t > 0) with unit normal N flipped so that
 //! N·D < 0, V = −D and material (C, k_a, k_d, k_s, n, k_r, k_t, ior):
 //!
 //! ```text
@@ -39,26 +39,27 @@
 //! **Geometric normals**: outward for spheres and boxes; the given normal or (A, B, C) for
 //! planes; (b−a)×(c−a) for triangles; Newell's normal in vertex order for polygons.
 //!
-//! **Self-intersection** ([`robust`]). Secondary rays start at pbrt-v4's
+//! **Self-intersection** ([`offset_ray_origin`]). Secondary rays start at pbrt-v4's
 //! `OffsetRayOrigin(P, error bound of P, N_g, direction)`: no fixed epsilon, so a scene
 //! scaled by any factor renders the same image.
 //!
 //! # Modules
-//! - [`ray`]: [`Ray`], [`Hit`], [`Surface`].
-//! - [`aabb`]: axis-aligned bounds.
-//! - [`shape`]: the [`Shape`] trait, one primitive per file.
-//! - [`scene`]: the plain-data scene description that the renderer consumes.
-//! - [`world`]: scene intersection (closest hit and any hit) over the objects.
-//! - [`accel`]: bounding volume hierarchies.
-//! - [`camera`], [`sample`], [`shade`], [`render`]: the renderer.
-//! - [`robust`]: floating-point error bounds and the ray-origin offset.
+//! The modules are private; this root re-exports the API (below, by module).
+//! - `ray`: [`Ray`], [`Hit`], [`Surface`]; `aabb`: [`Aabb`].
+//! - `shape`: the [`Shape`] trait, one primitive per file ([`Sphere`], [`Plane`],
+//!   [`Triangle`], [`AxisBox`], [`Polygon`], mesh instances [`MeshShape`]).
+//! - `scene`: the plain-data scene description that the renderer consumes ([`Scene`]).
+//! - `intersect`: [`SceneIntersector`], closest hit and any hit over a scene's objects.
+//! - `accel`: bounding volume hierarchies; [`Accel`] is the triangle-mesh query engine over
+//!   [`Ray32`]s, [`intersect_triangle32`] its watertight triangle test.
+//! - `camera`, `sample`, `shade`, `render`: the renderer ([`render()`]).
+//! - `robust`: floating-point error bounds, directed rounding and the ray-origin offset.
+//! - `pool`: the thread-pool builder ([`thread_pool`]).
 //!
 //! # Example
 //! ```
-//! use scanray_trace::scene::*;
-//! use scanray_trace::shape::Sphere;
-//! use scanray_trace::render::{render, RenderOptions};
-//! use scanray_trace::DVec3;
+//! use scanray_trace::{render, Camera, DVec3, ImageSettings, Light, Material, Object};
+//! use scanray_trace::{RenderOptions, Scene, Sphere, World};
 //! use std::sync::Arc;
 //!
 //! let scene = Scene {
@@ -75,21 +76,40 @@
 //! ```
 #![deny(unsafe_code)] // allowed only in accel::simd, the one fenced SIMD module
 
-pub mod aabb;
-pub mod accel;
-pub mod camera;
-pub mod error;
-pub mod ray;
-pub mod render;
-pub mod robust;
-pub mod sample;
-pub mod scene;
-pub mod shade;
-pub mod shape;
-pub mod world;
+mod aabb;
+mod accel;
+mod camera;
+mod error;
+mod intersect;
+mod pool;
+mod ray;
+mod render;
+mod robust;
+mod sample;
+mod scene;
+mod shade;
+mod shape;
 
 pub use aabb::Aabb;
-pub use error::TraceError;
+pub use accel::triangle::{intersect_triangle as intersect_triangle32, RayPre, TriHit};
+pub use accel::{
+    Accel, AccelError, AccelStats, BuildOptions, BuildParams, CollapseParams, Hit32, Ray32,
+    TraversalWork, TreeStats,
+};
+pub use camera::CameraFrame;
+pub use error::{TraceError, MAX_PIXELS};
 pub use glam::DVec3;
+pub use intersect::{ObjectHit, SceneIntersector, BVH_MIN_OBJECTS};
+pub use pool::{thread_pool, PoolError};
 pub use ray::{Hit, Ray, Surface};
-pub use shape::{Shape, ShapeError};
+pub use render::{
+    render, render_pixel, validate, Image, ProgressFn, RenderOptions, RenderStats, TILE_SIZE,
+};
+pub use robust::offset_ray_origin;
+pub use sample::SamplePattern;
+pub use scene::{Camera, ImageSettings, Light, Material, Object, Scene, World};
+pub use shade::{reflect, refract, Tracer};
+pub use shape::{
+    intersect_triangle, AxisBox, MeshData, MeshShape, MeshTransform, Plane, Polygon, Shape,
+    ShapeError, ShearedRay, Sphere, TransformError, Triangle, TriangleHit,
+};

@@ -8,7 +8,8 @@
 //! any thread count and tile schedule.
 
 use crate::camera::CameraFrame;
-pub use crate::error::{TraceError, MAX_PIXELS};
+use crate::error::{TraceError, MAX_PIXELS};
+use crate::pool::thread_pool;
 use crate::sample::SamplePattern;
 use crate::scene::{Light, Scene};
 use crate::shade::Tracer;
@@ -151,10 +152,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Image, TraceError> 
     validate(scene)?;
     match opts.threads {
         Some(n) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map_err(|e| TraceError::ThreadPool(e.to_string()))?;
+            let pool = thread_pool(n).map_err(TraceError::ThreadPool)?;
             pool.install(|| render_tiles(scene, opts))
         }
         None => render_tiles(scene, opts),

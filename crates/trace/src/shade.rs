@@ -32,9 +32,9 @@
 //! - A per-primitive material from [`Shape::material`](crate::Shape::material) overrides the
 //!   object's when it names an existing material.
 
+use crate::intersect::SceneIntersector;
 use crate::robust::offset_ray_origin;
 use crate::scene::{Light, Material, Scene};
-use crate::world::SceneIntersector;
 use crate::Ray;
 use glam::DVec3;
 
@@ -49,7 +49,7 @@ enum PreparedLight {
 #[derive(Debug, Clone)]
 pub struct Tracer<'a> {
     scene: &'a Scene,
-    world: SceneIntersector<'a>,
+    intersector: SceneIntersector<'a>,
     lights: Vec<PreparedLight>,
 }
 
@@ -70,24 +70,24 @@ impl<'a> Tracer<'a> {
             .collect();
         Self {
             scene,
-            world: SceneIntersector::new(&scene.objects),
+            intersector: SceneIntersector::new(&scene.objects),
             lights,
         }
     }
 
     /// The scene intersector.
-    pub fn world(&self) -> &SceneIntersector<'a> {
-        &self.world
+    pub fn intersector(&self) -> &SceneIntersector<'a> {
+        &self.intersector
     }
 
     /// The radiance along `ray` (any nonzero direction) at recursion depth `depth`;
     /// `rays` counts every ray cast (this one, shadow rays and secondary rays).
     pub fn trace(&self, ray: &Ray, depth: u32, rays: &mut u64) -> DVec3 {
         *rays += 1;
-        let Some(oh) = self.world.closest(ray, 0.0, f64::INFINITY) else {
+        let Some(oh) = self.intersector.closest(ray, 0.0, f64::INFINITY) else {
             return self.scene.world.background;
         };
-        let object = &self.world.objects()[oh.object];
+        let object = &self.intersector.objects()[oh.object];
         let surface = object.shape.surface(ray, &oh.hit);
         let m = self.material(
             object
@@ -120,11 +120,12 @@ impl<'a> Tracer<'a> {
             *rays += 1;
             let shadowed = match *light {
                 PreparedLight::Point { position, .. } => {
-                    self.world
+                    self.intersector
                         .any_hit(&Ray::new(origin, position - origin), 0.0, 1.0)
                 }
                 PreparedLight::Directional { .. } => {
-                    self.world.any_hit(&Ray::new(origin, l), 0.0, f64::INFINITY)
+                    self.intersector
+                        .any_hit(&Ray::new(origin, l), 0.0, f64::INFINITY)
                 }
             };
             if shadowed {

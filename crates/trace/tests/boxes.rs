@@ -6,7 +6,7 @@ mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_trace::shape::AxisBox;
+use scanray_trace::AxisBox;
 use scanray_trace::{DVec3, Ray, Shape};
 
 /// A rational p/q with q > 0.

@@ -7,7 +7,7 @@
 
 mod support;
 
-use scanray_trace::accel::{Accel, Hit32, Ray32};
+use scanray_trace::{Accel, Hit32, Ray32};
 use support::*;
 
 /// Coherent camera rays: one origin, a small grid of directions toward the mesh.

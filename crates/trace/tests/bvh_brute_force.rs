@@ -11,9 +11,8 @@ mod support;
 mod grid_mesh;
 
 use rand::Rng;
-use scanray_trace::accel::bvh8::PACKET;
-use scanray_trace::accel::triangle::{intersect_triangle, RayPre};
-use scanray_trace::accel::{Accel, AccelError, BuildOptions, Hit32, Ray32};
+use scanray_trace::{intersect_triangle32, RayPre};
+use scanray_trace::{Accel, AccelError, BuildOptions, Hit32, Ray32};
 use support::*;
 
 fn check_mesh(pos: &[[f32; 3]], idx: &[[u32; 3]], rays: &[Ray32]) {
@@ -72,7 +71,7 @@ fn check_mesh(pos: &[[f32; 3]], idx: &[[u32; 3]], rays: &[Ray32]) {
     );
     let s = accel.stats().unwrap();
     assert_eq!(s.triangles, idx.len());
-    assert!(s.packet_fill >= 1.0 && s.packet_fill <= f64::from(PACKET));
+    assert!(s.packet_fill >= 1.0 && s.packet_fill <= 8.0 /* triangles per packet */);
 }
 
 #[test]
@@ -136,7 +135,7 @@ fn batches_identical_for_any_thread_count() {
     assert_eq!(occ1, one.iter().map(|h| h.is_hit()).collect::<Vec<_>>());
     // The build itself is deterministic across pool sizes.
     let built = |threads: usize| {
-        scanray_trace::accel::mesh::pool(threads)
+        scanray_trace::thread_pool(threads)
             .unwrap()
             .install(|| Accel::build(&pos, &idx).unwrap())
     };
@@ -254,7 +253,7 @@ fn degenerate_triangles_hit_inside_their_boxes() {
             let pre = RayPre::new(ray.origin, ray.dir);
             for tri in &idx {
                 let [a, b, c] = tri.map(|k| pos[k as usize]);
-                if let Some(h) = intersect_triangle(&pre, a, b, c, ray.t_min, ray.t_max) {
+                if let Some(h) = intersect_triangle32(&pre, a, b, c, ray.t_min, ray.t_max) {
                     assert!(h.t >= pre.box_entry(a, b, c), "{ray:?} {a:?} {b:?} {c:?}");
                     let e1 = [0, 1, 2].map(|k| f64::from(b[k]) - f64::from(a[k]));
                     let e2 = [0, 1, 2].map(|k| f64::from(c[k]) - f64::from(a[k]));

@@ -9,9 +9,9 @@ mod support;
 
 use glam::DVec3;
 use rand::Rng;
-use scanray_trace::scene::Object;
-use scanray_trace::shape::{AxisBox, MeshData, MeshShape, MeshTransform, Plane, Sphere, Triangle};
-use scanray_trace::world::SceneIntersector;
+use scanray_trace::Object;
+use scanray_trace::SceneIntersector;
+use scanray_trace::{AxisBox, MeshData, MeshShape, MeshTransform, Plane, Sphere, Triangle};
 use scanray_trace::{Ray, Shape};
 use std::sync::Arc;
 use support::*;

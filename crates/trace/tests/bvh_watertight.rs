@@ -5,7 +5,7 @@
 mod support;
 
 use rand::Rng;
-use scanray_trace::accel::{Accel, Ray32};
+use scanray_trace::{Accel, Ray32};
 use support::*;
 
 fn targets(pos: &[[f32; 3]], idx: &[[u32; 3]]) -> Vec<[f32; 3]> {

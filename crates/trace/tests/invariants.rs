@@ -4,10 +4,10 @@
 //! camera rays are unit.
 
 use proptest::prelude::*;
-use scanray_trace::camera::CameraFrame;
-use scanray_trace::sample::SamplePattern;
-use scanray_trace::scene::Camera;
-use scanray_trace::shape::{AxisBox, Plane, Polygon, Sphere, Triangle};
+use scanray_trace::Camera;
+use scanray_trace::CameraFrame;
+use scanray_trace::SamplePattern;
+use scanray_trace::{AxisBox, Plane, Polygon, Sphere, Triangle};
 use scanray_trace::{DVec3, Ray, Shape};
 
 fn coord() -> impl Strategy<Value = f64> {

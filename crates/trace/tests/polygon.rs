@@ -6,8 +6,8 @@ mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_trace::shape::{Polygon, ShapeError};
 use scanray_trace::{DVec3, Ray, Shape};
+use scanray_trace::{Polygon, ShapeError};
 
 /// Exact orientation of (a, b, p): the sign of (b − a) × (p − a).
 fn orient(a: [i64; 2], b: [i64; 2], p: [i64; 2]) -> i128 {

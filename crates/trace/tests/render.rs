@@ -3,10 +3,10 @@
 
 mod common;
 use common::{demo_scene, srgb8, v};
-use scanray_trace::render::{render, RenderOptions, MAX_PIXELS};
-use scanray_trace::scene::Object;
-use scanray_trace::shape::Sphere;
+use scanray_trace::Object;
+use scanray_trace::Sphere;
 use scanray_trace::TraceError;
+use scanray_trace::{render, RenderOptions, MAX_PIXELS};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
@@ -154,7 +154,7 @@ fn invalid_scenes_are_errors() {
         TraceError::NonFinite(_)
     ));
     let mut s = ok.clone();
-    s.lights[1] = scanray_trace::scene::Light::Directional {
+    s.lights[1] = scanray_trace::Light::Directional {
         direction: v(0., 0., 0.),
         color: v(1., 1., 1.),
     };

@@ -4,11 +4,11 @@
 
 mod common;
 use common::v;
-use scanray_trace::camera::CameraFrame;
-use scanray_trace::render::{render, RenderOptions};
-use scanray_trace::scene::*;
-use scanray_trace::shade::{refract, Tracer};
-use scanray_trace::shape::{AxisBox, Plane, Sphere};
+use scanray_trace::CameraFrame;
+use scanray_trace::*;
+use scanray_trace::{refract, Tracer};
+use scanray_trace::{render, RenderOptions};
+use scanray_trace::{AxisBox, Plane, Sphere};
 use scanray_trace::{DVec3, Ray, Shape};
 use std::sync::Arc;
 

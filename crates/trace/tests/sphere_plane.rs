@@ -6,8 +6,8 @@ mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_trace::shape::{Plane, Sphere};
 use scanray_trace::{DVec3, Ray, Shape};
+use scanray_trace::{Plane, Sphere};
 
 fn ivec(rng: &mut Pcg64, r: i64) -> [i64; 3] {
     [

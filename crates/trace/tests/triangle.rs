@@ -5,7 +5,7 @@ mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_trace::shape::{intersect_triangle, ShearedRay, Triangle};
+use scanray_trace::{intersect_triangle, ShearedRay, Triangle};
 use scanray_trace::{DVec3, Ray, Shape};
 
 type I3 = [i128; 3];

@@ -12,7 +12,7 @@
 //! ([`super::output::write_atomic`]).
 
 use super::CliError;
-use scanray_trace::render::Image;
+use scanray_trace::Image;
 use std::path::Path;
 
 /// An output file format, chosen by the file extension.

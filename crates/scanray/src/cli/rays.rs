@@ -10,7 +10,7 @@
 
 use super::output::write_atomic;
 use super::CliError;
-use scanray_trace::accel::{mesh::pool, Accel, BuildOptions, Hit32, Ray32};
+use scanray_trace::{thread_pool, Accel, BuildOptions, Hit32, Ray32};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -106,7 +106,7 @@ pub fn run(args: RaysArgs) -> Result<(), CliError> {
         eprintln!("scanray: warning: {w}");
     }
     let rays = read_rays(&args.rays)?;
-    let pool = pool(threads).map_err(|e| CliError(e.to_string()))?;
+    let pool = thread_pool(threads).map_err(|e| CliError(format!("thread pool: {e}")))?;
     let opts = BuildOptions {
         stats: args.stats,
         ..Default::default()

@@ -13,7 +13,7 @@
 use super::image_io::{encode, Format};
 use super::output::write_atomic;
 use super::CliError;
-use scanray_trace::render::{render, RenderOptions};
+use scanray_trace::{render, RenderOptions};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Arc;

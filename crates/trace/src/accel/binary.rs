@@ -7,9 +7,9 @@
 //! the structure `--stats` reports SAH costs for.
 
 use super::build::{Box3, BuildNode};
+use super::ray32::{Hit32, Ray32};
 use super::slab::{TravRay, SLAB_SCALE};
 use super::triangle::{intersect_triangle, RayPre};
-use super::{Hit32, Ray32};
 
 /// Traversal stack entries: one far child per level, and the build bounds the depth by
 /// 40 + 27 levels (see [`super::build`]), so 320 is ample.

@@ -3,7 +3,7 @@
 //! Build: primitive boxes (in parallel) → binned SAH binary tree ([`super::build`]) →
 //! collapse to the eight-wide BVH ([`super::bvh8`]), triangles copied into traversal-order
 //! [`super::triangle::Tri8`] packets. Queries use AVX2 node and packet tests when the CPU
-//! has them (runtime-detected, [`super::simd::intersect8`]) and the scalar fallback
+//! has them (runtime-detected, [`super::simd::Isa`]) and the scalar fallback
 //! otherwise. Queries: closest hit ([`Accel::intersect1`]) and
 //! any hit ([`Accel::occluded1`]), and their batch forms over slices of rays, serial or on
 //! rayon's pool. Each ray is traced independently, so batch results are identical for
@@ -11,9 +11,13 @@
 
 use super::binary::BinaryBvh;
 use super::build::{build, tree_stats, Box3, BuildParams, PrimRef, TreeStats};
-use super::bvh8::{leaf_range, Bvh8, CollapseParams, LEAF, STACK8 as STACK, WIDTH};
-use super::simd::{intersect8, intersect8_stream, occluded8, occluded8_stream, Scalar8};
-use super::{Hit32, Ray32};
+use super::bvh8::{
+    intersect8, intersect8_stream, leaf_range, occluded8, occluded8_stream, Bvh8, CollapseParams,
+    TraversalWork, LEAF, STACK8 as STACK, WIDTH,
+};
+use super::ray32::{Hit32, Ray32};
+use super::simd::{self, Scalar8};
+use crate::pool::{thread_pool, PoolError};
 use glam::Vec3A;
 use rayon::prelude::*;
 use std::fmt;
@@ -46,7 +50,7 @@ pub enum AccelError {
     /// More triangles than the node encoding allows (2²⁷ packets).
     TooLarge,
     /// The thread pool could not be created.
-    ThreadPool(String),
+    ThreadPool(PoolError),
 }
 
 impl fmt::Display for AccelError {
@@ -248,9 +252,14 @@ impl Accel {
         })
     }
 
-    /// The eight-wide BVH the queries traverse (for diagnostics and work counts).
-    pub fn wide(&self) -> &Bvh8 {
-        &self.wide
+    /// The work of tracing `rays` (closest hit) through the eight-wide BVH, summed: node
+    /// and packet tests and the children entered (for profiling).
+    pub fn traversal_work(&self, rays: &[Ray32]) -> TraversalWork {
+        let mut w = TraversalWork::default();
+        for r in rays {
+            self.wide.count_work(r, &mut w);
+        }
+        w
     }
 
     /// Statistics, when built with [`BuildOptions::stats`].
@@ -280,7 +289,7 @@ impl Accel {
 
     /// True when queries use the AVX2 node tests on this CPU (else the scalar fallback).
     pub fn uses_avx2() -> bool {
-        super::simd::has_avx2()
+        simd::has_avx2()
     }
 
     /// Closest hit through the binary BVH (`None` unless built with `keep_binary`).
@@ -431,10 +440,7 @@ impl Accel {
     }
 }
 
-/// A rayon pool of `threads` threads.
-pub fn pool(threads: usize) -> Result<rayon::ThreadPool, AccelError> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| AccelError::ThreadPool(e.to_string()))
+/// [`thread_pool`] with its error as an [`AccelError`].
+fn pool(threads: usize) -> Result<rayon::ThreadPool, AccelError> {
+    thread_pool(threads).map_err(AccelError::ThreadPool)
 }

@@ -133,11 +133,6 @@ impl ShapeBvh {
         }
     }
 
-    /// Number of items in the tree.
-    pub fn len(&self) -> usize {
-        self.items.len()
-    }
-
     /// True when the tree holds nothing.
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()

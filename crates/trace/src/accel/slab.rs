@@ -24,7 +24,7 @@
 //! direction), so no distance is NaN (`0·∞` cannot arise) and the SIMD `min`/`max`, which
 //! are not symmetric in NaN, see none; the near/far plane indices follow the clamped sign.
 
-use super::Ray32;
+use super::ray32::Ray32;
 
 /// `1 + 2·γ(3)` for f32 (Ize 2013; pbrt-v4 `Bounds3::IntersectP`).
 pub const SLAB_SCALE: f32 = 1.0 + 2.0 * GAMMA3;

@@ -2,7 +2,7 @@
 //! normals, per-face materials and the [`Accel`] BVH, built once) is shared through an
 //! [`Arc`] by any number of [`MeshShape`] instances, each with its own [`MeshTransform`].
 //! Together with the scene-level BVH over shapes ([`crate::accel::ShapeBvh`], in
-//! [`crate::world`]) this is a two-level BVH: the top level holds instances by their world
+//! [`crate::intersect`]) this is a two-level BVH: the top level holds instances by their world
 //! bounds, the bottom level is the mesh's own f32 BVH.
 //!
 //! A ray is carried into object space by the inverse transform (the direction is not

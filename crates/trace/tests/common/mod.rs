@@ -1,9 +1,9 @@
 //! Shared test fixtures: a demo-like scene builder with a scale factor, and 8-bit encoding.
 #![allow(dead_code)]
 
-use scanray_trace::scene::*;
-use scanray_trace::shape::{AxisBox, Plane, Polygon, Sphere, Triangle};
 use scanray_trace::DVec3;
+use scanray_trace::*;
+use scanray_trace::{AxisBox, Plane, Polygon, Sphere, Triangle};
 use std::sync::Arc;
 
 pub fn v(x: f64, y: f64, z: f64) -> DVec3 {

@@ -3,8 +3,8 @@
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_trace::accel::triangle::{intersect_triangle, RayPre};
-use scanray_trace::accel::{Hit32, Ray32};
+use scanray_trace::{intersect_triangle32, RayPre};
+use scanray_trace::{Hit32, Ray32};
 use std::collections::HashMap;
 
 /// A seeded generator.
@@ -142,7 +142,7 @@ pub fn brute(pos: &[[f32; 3]], idx: &[[u32; 3]], ray: &Ray32) -> Hit32 {
     let mut t_max = ray.t_max;
     for (i, t) in idx.iter().enumerate() {
         let [a, b, c] = t.map(|k| pos[k as usize]);
-        if let Some(h) = intersect_triangle(&pre, a, b, c, ray.t_min, t_max) {
+        if let Some(h) = intersect_triangle32(&pre, a, b, c, ray.t_min, t_max) {
             t_max = h.t;
             best = Hit32 {
                 t: h.t,
@@ -159,5 +159,5 @@ pub fn brute(pos: &[[f32; 3]], idx: &[[u32; 3]], ray: &Ray32) -> Hit32 {
 pub fn t_of(pos: &[[f32; 3]], idx: &[[u32; 3]], ray: &Ray32, prim: u32) -> Option<f32> {
     let pre = RayPre::new(ray.origin, ray.dir);
     let [a, b, c] = idx[prim as usize].map(|k| pos[k as usize]);
-    intersect_triangle(&pre, a, b, c, ray.t_min, ray.t_max).map(|h| h.t)
+    intersect_triangle32(&pre, a, b, c, ray.t_min, ray.t_max).map(|h| h.t)
 }

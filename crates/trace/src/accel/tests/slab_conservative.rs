@@ -10,16 +10,15 @@
 //! vertices. Each kernel hit must be inside the slab test of its own box, and the BVH
 //! (a second, far triangle so that the root is a node) must return brute force's `t`.
 
-mod support;
-
+use super::{point, rng};
+use crate::accel::bvh8::{Node8, WIDTH};
+use crate::accel::mesh::Accel;
+use crate::accel::ray32::Ray32;
+use crate::accel::simd::Scalar8;
+use crate::accel::slab::{outward, TravRay};
+use crate::accel::triangle::{intersect_triangle, RayPre};
 use rand::Rng;
 use rand_pcg::Pcg64;
-use scanray_trace::accel::bvh8::{Node8, WIDTH};
-use scanray_trace::accel::simd::Scalar8;
-use scanray_trace::accel::slab::{outward, TravRay};
-use scanray_trace::accel::triangle::{intersect_triangle, RayPre};
-use scanray_trace::accel::{Accel, Ray32};
-use support::*;
 
 /// `x` moved by `k` ulps (toward +∞ for `k > 0`), through the bit pattern.
 fn ulps(x: f32, k: i32) -> f32 {
@@ -194,13 +193,22 @@ fn every_kernel_hit_is_inside_the_slab_test_of_its_box() {
             if pos.iter().flatten().all(|x| x.is_finite()) {
                 let idx = [[0, 1, 2], [3, 4, 5]];
                 let accel = Accel::build(&pos, &idx).unwrap();
-                let want = brute(&pos, &idx, &ray);
+                // Brute force over the two triangles: the least `t` (∞ on a miss).
+                let mut want = f32::INFINITY;
+                for t in idx {
+                    let [p, q, s] = t.map(|k: u32| pos[k as usize]);
+                    if let Some(h) =
+                        intersect_triangle(&pre, p, q, s, ray.t_min, want.min(ray.t_max))
+                    {
+                        want = h.t;
+                    }
+                }
                 assert_eq!(
                     accel.intersect1(&ray).t.to_bits(),
-                    want.t.to_bits(),
+                    want.to_bits(),
                     "{ray:?}"
                 );
-                assert_eq!(accel.occluded1(&ray), want.is_hit(), "{ray:?}");
+                assert_eq!(accel.occluded1(&ray), want.is_finite(), "{ray:?}");
                 checked_bvh += 1;
             }
         }

@@ -2,8 +2,8 @@
 //!
 //! [`SceneIntersector`] answers the two queries the renderer asks — the closest hit in an
 //! interval ([`SceneIntersector::closest`]) and whether any hit lies in an interval
-//! ([`SceneIntersector::any_hit`], for shadow rays) — over a slice of [`Object`]s. Today it is
-//! a linear loop in object order: the small analytic primitives (sphere, plane, triangle,
+//! ([`SceneIntersector::any_hit`], for shadow rays) — over a slice of [`Object`]s. Small scenes
+//! are a linear loop in object order: the small analytic primitives (sphere, plane, triangle,
 //! box; see [`Shape::as_primitive`]) are stored by value and tested with static dispatch,
 //! and other shapes (polygons, meshes) get a slab pre-test against their [`Aabb`] before
 //! their dynamic call. Scenes with at least [`BVH_MIN_OBJECTS`] bounded objects put those in
@@ -15,11 +15,13 @@
 //! with the lower index wins (the loop shrinks `t_max` to each hit's `t` and the test is
 //! strict), so any acceleration structure must keep that rule to keep images identical.
 
+use crate::aabb::{Aabb, BoundsRay};
 use crate::accel::ShapeBvh;
+use crate::ray::{Hit, Ray};
 use crate::robust::next_float_up;
 use crate::scene::Object;
 use crate::shape::Primitive;
-use crate::{Aabb, Hit, Ray, Shape};
+use crate::shape::Shape;
 
 /// Bounded objects needed before the intersector builds a BVH (below, a linear loop is as fast).
 pub const BVH_MIN_OBJECTS: usize = 8;
@@ -31,48 +33,6 @@ pub struct ObjectHit {
     pub object: usize,
     /// The shape's hit.
     pub hit: Hit,
-}
-
-/// A ray's reciprocal direction for slab tests against bounds (Williams et al. 2005).
-#[derive(Debug, Clone, Copy)]
-pub struct BoundsRay {
-    origin: glam::DVec3,
-    inv_dir: glam::DVec3,
-}
-
-impl BoundsRay {
-    /// Prepares `ray`.
-    #[inline]
-    pub fn new(ray: &Ray) -> Self {
-        Self {
-            origin: ray.origin,
-            inv_dir: ray.dir.recip(),
-        }
-    }
-
-    /// True when the ray's segment `[t_min, t_max]` may meet `b` (conservative, NaN-safe).
-    #[inline]
-    pub fn overlaps(&self, b: &Aabb, t_min: f64, t_max: f64) -> bool {
-        let mut lo = t_min;
-        let mut hi = t_max;
-        for k in 0..3 {
-            let t0 = (b.min[k] - self.origin[k]) * self.inv_dir[k];
-            let t1 = (b.max[k] - self.origin[k]) * self.inv_dir[k];
-            // 0·∞ = NaN: the origin lies on a bounds plane and the ray is parallel to it, so
-            // it lies in the closed slab; this axis then constrains nothing.
-            let (near, far) = if t0 <= t1 {
-                (t0, t1)
-            } else if t1 < t0 {
-                (t1, t0)
-            } else {
-                continue;
-            };
-            lo = lo.max(near);
-            // widen the exit by the slab arithmetic's rounding (pbrt-v4 §6.8.2: 1 + 2γ3)
-            hi = hi.min(far + far.abs() * (2.0 * crate::robust::gamma(3)));
-        }
-        lo <= hi
-    }
 }
 
 /// One object as the intersector stores it: small analytic primitives by value (static

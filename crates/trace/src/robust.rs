@@ -1,6 +1,10 @@
 //! Floating-point robustness tools: rounding-error bounds, adjacent floats, an exact-sign
 //! difference of products, and the self-intersection offset for secondary rays.
 //!
+//! - [`next_f32_up`], [`next_f32_down`], [`f32_up`], [`f32_down`]: adjacent `f32`s and
+//!   directed rounding from `f64`, for f32 boxes and intervals that must contain their f64
+//!   originals (the result is never on the wrong side of `x`, also at overflow and
+//!   underflow).
 //! - [`gamma`]`(n)` is Higham's bound γₙ = nε/(1 − nε) with ε = 2⁻⁵³ (unit roundoff): a sum or
 //!   product of n rounded operations has relative error at most γₙ (pbrt-v4 §6.8.1).
 //! - [`diff_of_products`] is Kahan's FMA algorithm for `a·b − c·d`; its result is within 2 ulp
@@ -48,6 +52,48 @@ pub fn next_float_down(x: f64) -> f64 {
     f64::from_bits(bits)
 }
 
+/// The smallest `f32` greater than `x` (`x` itself for +∞ and NaN; ±0 → the least
+/// positive subnormal).
+#[inline]
+pub fn next_f32_up(x: f32) -> f32 {
+    if x.is_nan() || x == f32::INFINITY {
+        return x;
+    }
+    if x == 0.0 {
+        return f32::from_bits(1);
+    }
+    let b = x.to_bits();
+    f32::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
+}
+
+/// The largest `f32` less than `x` (`x` itself for −∞ and NaN).
+#[inline]
+pub fn next_f32_down(x: f32) -> f32 {
+    -next_f32_up(-x)
+}
+
+/// `x` rounded to the greatest `f32` that is `<= x` (−∞ below `f32`'s range).
+#[inline]
+pub fn f32_down(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) > x {
+        next_f32_down(f)
+    } else {
+        f
+    }
+}
+
+/// `x` rounded to the least `f32` that is `>= x` (+∞ above `f32`'s range).
+#[inline]
+pub fn f32_up(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) < x {
+        next_f32_up(f)
+    } else {
+        f
+    }
+}
+
 /// `a·b − c·d` by Kahan's algorithm with fused multiply-adds: at most 2 ulp from the exact
 /// value, hence exact in sign (Jeannerod, Louvet and Muller 2013).
 #[inline]
@@ -92,6 +138,27 @@ mod tests {
         assert_eq!(next_float_down(0.0), -f64::from_bits(1));
         assert!(next_float_up(-1.0) > -1.0);
         assert!(next_float_down(-1.0) < -1.0);
+    }
+
+    #[test]
+    fn directed_f32_rounding_is_on_the_right_side() {
+        let big = f64::from(f32::MAX) * 2.0;
+        for x in [
+            0.1, -0.1, 1e-50, -1e-50, 0.0, -0.0, 1.5, big, -big, 1e-45, -3e38,
+        ] {
+            assert!(
+                f64::from(f32_down(x)) <= x && f64::from(f32_up(x)) >= x,
+                "{x}"
+            );
+        }
+        assert_eq!(f32_down(big), f32::MAX);
+        assert_eq!(f32_up(-big), -f32::MAX);
+        assert_eq!(f32_up(1.5), 1.5);
+        assert_eq!(next_f32_up(0.0), f32::from_bits(1));
+        assert_eq!(next_f32_down(-0.0), -f32::from_bits(1));
+        assert_eq!(next_f32_up(f32::INFINITY), f32::INFINITY);
+        assert_eq!(next_f32_down(f32::NEG_INFINITY), f32::NEG_INFINITY);
+        assert_eq!(next_f32_up(-f32::from_bits(1)), -0.0);
     }
 
     #[test]

@@ -3,8 +3,8 @@
 //! Built with the same binned SAH builder as meshes (one primitive per leaf block, leaves
 //! of up to 4), over f32 boxes rounded *outward* from the f64 bounds (so each f32 box
 //! contains its f64 box). Traversal is the flattened binary tree, nearer child first by the
-//! ray direction's sign on the split axis; the slab test runs in f64 with the exit widened
-//! by `1 + 2·γ(3)` (Ize 2013), so it never culls a box the ray enters. Unbounded shapes
+//! ray direction's sign on the split axis; the slab test is the crate's conservative f64 one
+//! ([`crate::aabb::BoundsRay`], Ize 2013), so it never culls a box the ray enters. Unbounded shapes
 //! (planes) cannot be in a BVH: callers keep them in a separate list. The traversal stack is
 //! a fixed array sized to the tree's depth class (64 entries for every tree of fewer than
 //! 2^24 shapes, the builder's full bound otherwise), so no query allocates.
@@ -14,7 +14,9 @@
 
 use super::binary::{flatten, BinNode, LEAF_FLAG};
 use super::build::{build, tree_stats, Box3, BuildParams, PrimRef, MEDIAN_DEPTH};
-use crate::{Aabb, Ray};
+use crate::aabb::{Aabb, BoundsRay};
+use crate::ray::Ray;
+use crate::robust::{f32_down, f32_up};
 use glam::Vec3A;
 
 /// The BVH over bounded shapes; items are indices into the slice of bounds it was built on.
@@ -27,43 +29,6 @@ pub struct ShapeBvh {
     depth: usize,
 }
 
-/// `x` rounded down to an f32 that is `<= x`.
-fn down(x: f64) -> f32 {
-    let f = x as f32;
-    if f64::from(f) > x {
-        next_f32(f, false)
-    } else {
-        f
-    }
-}
-
-/// `x` rounded up to an f32 that is `>= x`.
-fn up(x: f64) -> f32 {
-    let f = x as f32;
-    if f64::from(f) < x {
-        next_f32(f, true)
-    } else {
-        f
-    }
-}
-
-fn next_f32(f: f32, upward: bool) -> f32 {
-    if !f.is_finite() {
-        return f;
-    }
-    if f == 0.0 {
-        return if upward {
-            f32::from_bits(1)
-        } else {
-            -f32::from_bits(1)
-        };
-    }
-    let b = f.to_bits();
-    let grow = (f > 0.0) == upward;
-    f32::from_bits(if grow { b + 1 } else { b - 1 })
-}
-
-/// γ(3) for f64 (pbrt-v4), rounded up.
 /// A flattened node with its f32 box widened to f64 once, at build time.
 #[derive(Debug, Clone, Copy)]
 struct ShapeNode {
@@ -91,11 +56,9 @@ const STACK: usize = MEDIAN_DEPTH + 33;
 
 /// The stack of a tree no deeper than this, which is every tree of fewer than 2^24 shapes
 /// (`MEDIAN_DEPTH + 24`). The stack is zeroed on every query, and at 256 bytes that is a
-/// few inline stores rather than a `memset` call of [`STACK`] entries (the demo scene: 3.8%
-/// fewer instructions in all). Deeper trees take [`ShapeBvh::walk_deep`].
+/// few inline stores rather than a `memset` call of [`STACK`] entries. Deeper trees take
+/// [`ShapeBvh::walk_deep`].
 const SHORT_STACK: usize = 64;
-
-const GAMMA3_F64: f64 = 3.0 * (f64::EPSILON * 0.5) / (1.0 - 3.0 * (f64::EPSILON * 0.5)) * 1.0001;
 
 impl ShapeBvh {
     /// Builds over `bounds`; boxes that are empty or not finite are left out (the caller
@@ -107,8 +70,8 @@ impl ShapeBvh {
             .filter(|(_, b)| b.is_finite() && !b.is_empty())
             .map(|(i, b)| PrimRef {
                 bounds: Box3 {
-                    min: Vec3A::new(down(b.min.x), down(b.min.y), down(b.min.z)),
-                    max: Vec3A::new(up(b.max.x), up(b.max.y), up(b.max.z)),
+                    min: Vec3A::new(f32_down(b.min.x), f32_down(b.min.y), f32_down(b.min.z)),
+                    max: Vec3A::new(f32_up(b.max.x), f32_up(b.max.y), f32_up(b.max.z)),
                 },
                 index: i as u32,
             })
@@ -136,38 +99,6 @@ impl ShapeBvh {
     /// True when the tree holds nothing.
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()
-    }
-
-    /// True when the ray's segment `[t_min, t_max]` meets node `n`'s box. `near` holds, per
-    /// axis, false when the direction's sign bit is clear (enter through `min`) and true
-    /// otherwise.
-    ///
-    /// Branch-free Williams et al. (2005) slab test: with the planes chosen by the sign of
-    /// the direction, the entry distance is never larger than the exit one. An origin on a
-    /// slab plane with a parallel ray gives 0·∞ = NaN, which `max`/`min` ignore, so that
-    /// axis constrains nothing (the origin lies in the closed slab).
-    #[inline(always)]
-    fn slab(
-        n: &ShapeNode,
-        o: [f64; 3],
-        inv: [f64; 3],
-        near: [bool; 3],
-        t_min: f64,
-        t_max: f64,
-    ) -> bool {
-        let (mut lo, mut hi) = (t_min, t_max);
-        for k in 0..3 {
-            // `bool as usize` is 0 or 1, so neither index needs a bounds check.
-            let t_near = (n.planes[near[k] as usize][k] - o[k]) * inv[k];
-            let t_far = (n.planes[!near[k] as usize][k] - o[k]) * inv[k];
-            // `max`/`min` that keep `lo`/`hi` when the new value is NaN, as `f64::max` and
-            // `f64::min` do, written as one compare each (a single `maxsd`/`minsd`).
-            lo = if t_near > lo { t_near } else { lo };
-            // widen the exit by the slab arithmetic's rounding (Ize 2013: 1 + 2γ3)
-            let t_far = t_far * (1.0 + 2.0 * GAMMA3_F64);
-            hi = if t_far < hi { t_far } else { hi };
-        }
-        lo <= hi
     }
 
     /// Visits candidate items nearest-subtree first. `visit(item)` tests the item and
@@ -202,17 +133,15 @@ impl ShapeBvh {
         t_max: f64,
         mut visit: F,
     ) {
-        let o = ray.origin.to_array();
+        let br = BoundsRay::new(ray);
         let d = ray.dir.to_array();
-        let inv = d.map(|x| 1.0 / x);
-        let near = inv.map(|x| x.is_sign_negative());
         let mut limit = t_max;
         let mut stack = [0u32; N];
         let mut sp = 0;
         let mut cur = 0usize;
         loop {
             let n = &self.nodes[cur];
-            if Self::slab(n, o, inv, near, t_min, limit) {
+            if br.overlaps_planes(&n.planes, t_min, limit) {
                 if n.meta & LEAF_FLAG != 0 {
                     let s = n.offset as usize;
                     for &item in &self.items[s..s + (n.meta & !LEAF_FLAG) as usize] {
@@ -380,7 +309,10 @@ mod tests {
             -7.3e-5,
             f64::from(f32::MAX),
         ] {
-            assert!(f64::from(down(x)) <= x && f64::from(up(x)) >= x, "{x}");
+            assert!(
+                f64::from(f32_down(x)) <= x && f64::from(f32_up(x)) >= x,
+                "{x}"
+            );
         }
     }
 }

@@ -25,6 +25,7 @@
 //! are not symmetric in NaN, see none; the near/far plane indices follow the clamped sign.
 
 use super::ray32::Ray32;
+use crate::robust::next_f32_down;
 
 /// `1 + 2·γ(3)` for f32 (Ize 2013; pbrt-v4 `Bounds3::IntersectP`).
 pub const SLAB_SCALE: f32 = 1.0 + 2.0 * GAMMA3;
@@ -40,30 +41,19 @@ const PAD: f32 = 1.0 / (1u128 << 100) as f32;
 pub fn outward(min: [f32; 3], max: [f32; 3]) -> ([f32; 3], [f32; 3]) {
     let lo = |x: f32| {
         if x.is_finite() {
-            next_down(x).min(x - PAD)
+            next_f32_down(x).min(x - PAD)
         } else {
             x
         }
     };
     let hi = |x: f32| {
         if x.is_finite() {
-            -next_down(-x).min(-x - PAD)
+            -next_f32_down(-x).min(-x - PAD)
         } else {
             x
         }
     };
     (min.map(lo), max.map(hi))
-}
-
-/// The largest f32 below the finite `x` (through the bit pattern).
-fn next_down(x: f32) -> f32 {
-    if x == 0.0 {
-        -f32::from_bits(1)
-    } else if x > 0.0 {
-        f32::from_bits(x.to_bits() - 1)
-    } else {
-        f32::from_bits(x.to_bits() + 1)
-    }
 }
 
 /// Per-ray traversal constants.

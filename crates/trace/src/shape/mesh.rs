@@ -17,6 +17,7 @@
 //! vertex normals when the mesh has them, turned to the geometric normal's side.
 
 use crate::accel::{Accel, AccelError, Ray32};
+use crate::robust::{f32_down, f32_up};
 use crate::{Aabb, Hit, Ray, Shape, Surface};
 use glam::{DAffine3, DMat3, DVec3};
 use std::sync::Arc;
@@ -156,45 +157,6 @@ pub struct MeshShape {
     xf: Option<MeshTransform>,
     material_base: Option<usize>,
     bounds: Aabb,
-}
-
-fn f32_down(x: f64) -> f32 {
-    let f = x as f32;
-    if f64::from(f) > x {
-        f.next_down_compat()
-    } else {
-        f
-    }
-}
-
-fn f32_up(x: f64) -> f32 {
-    let f = x as f32;
-    if f64::from(f) < x {
-        f.next_up_compat()
-    } else {
-        f
-    }
-}
-
-trait NextF32 {
-    fn next_up_compat(self) -> Self;
-    fn next_down_compat(self) -> Self;
-}
-
-impl NextF32 for f32 {
-    fn next_up_compat(self) -> f32 {
-        if self.is_nan() || self == f32::INFINITY {
-            return self;
-        }
-        if self == 0.0 {
-            return f32::from_bits(1);
-        }
-        let b = self.to_bits();
-        f32::from_bits(if self > 0.0 { b + 1 } else { b - 1 })
-    }
-    fn next_down_compat(self) -> f32 {
-        -(-self).next_up_compat()
-    }
 }
 
 impl MeshShape {

@@ -17,6 +17,7 @@ use crate::accel::ray32::Ray32;
 use crate::accel::simd::Scalar8;
 use crate::accel::slab::{outward, TravRay};
 use crate::accel::triangle::{intersect_triangle, RayPre};
+use crate::robust::next_f32_up;
 use rand::Rng;
 use rand_pcg::Pcg64;
 
@@ -24,21 +25,13 @@ use rand_pcg::Pcg64;
 fn ulps(x: f32, k: i32) -> f32 {
     let mut y = x;
     for _ in 0..k.unsigned_abs() {
-        y = if k > 0 { next_up(y) } else { -next_up(-y) };
+        y = if k > 0 {
+            next_f32_up(y)
+        } else {
+            -next_f32_up(-y)
+        };
     }
     y
-}
-
-fn next_up(x: f32) -> f32 {
-    if x.is_nan() || x == f32::INFINITY {
-        x
-    } else if x == 0.0 {
-        f32::from_bits(1)
-    } else if x > 0.0 {
-        f32::from_bits(x.to_bits() + 1)
-    } else {
-        f32::from_bits(x.to_bits() - 1)
-    }
 }
 
 /// A node whose lane 0 is the bounding box of `a, b, c` as the BVH stores it (exact f32

@@ -122,8 +122,7 @@ pub struct BuildParams {
     pub block: usize,
     /// Cost of one binary traversal step relative to one block test. The default, 0.5,
     /// reflects that the eight-wide collapse turns about three binary levels into one node
-    /// test; with the SAH-optimal collapse it measured a few percent faster than 1 on the
-    /// bunny benchmark (tree SAH cost 10.40 against 11.08).
+    /// test, so a binary level costs well under one packet test.
     pub traversal_cost: f32,
 }
 

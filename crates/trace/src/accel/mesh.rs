@@ -80,8 +80,8 @@ pub struct BuildOptions {
     pub keep_binary: bool,
     /// Compute [`AccelStats`].
     pub stats: bool,
-    /// Collapse the binary tree greedily (open the largest child until eight, the first
-    /// sessions' method) instead of by the SAH-optimal cut; for comparisons.
+    /// Collapse the binary tree greedily (open the largest child until eight) instead of
+    /// by the SAH-optimal cut; for comparisons.
     pub greedy_collapse: bool,
     /// The SAH-optimal collapse's cost model.
     pub collapse: CollapseParams,

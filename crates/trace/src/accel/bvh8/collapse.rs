@@ -200,7 +200,7 @@ impl Bvh8 {
         idx as u32
     }
 
-    /// Collapses `root` greedily (the first sessions' method; Wald et al. 2008, Embree):
+    /// Collapses `root` greedily (Wald et al. 2008; Embree's BVH8):
     /// starting from a binary node's two children, the inner child of largest surface area
     /// is repeatedly replaced by its two children until there are eight or only leaves
     /// remain, and every binary leaf becomes a leaf of packets. `tri(k)` gives the k-th

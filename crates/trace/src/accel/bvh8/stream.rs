@@ -16,9 +16,9 @@ const PREFETCH_LINES: usize = std::mem::size_of::<Tri8>() / 64;
 const _: () =
     assert!(std::mem::size_of::<Tri8>().is_multiple_of(64) && std::mem::align_of::<Tri8>() == 64);
 
-/// Rays in flight in the interleaved batch traversals (12 measured 2-10% faster than 8 on
-/// the bunny's incoherent rays once the child ordering became branch-free, and level on
-/// the armadillo; 6 was slower on the bunny).
+/// Rays in flight in the interleaved batch traversals, a tuning constant: enough rays that
+/// one ray's cache misses overlap with the others' work; each further ray adds per-ray
+/// state that competes with the nodes for the cache.
 pub const IN_FLIGHT: usize = 12;
 
 /// One ray of an interleaved traversal.

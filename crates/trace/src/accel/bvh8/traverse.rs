@@ -53,7 +53,7 @@ impl Bvh8 {
                     }
                     // Insertion sort by entry distance: its branches predict well on the
                     // coherent rays this path serves (the interleaved batch traversal uses
-                    // the branch-free `sort_children`, which gives the same order).
+                    // the branch-free `place_children`, which gives the same order).
                     let mut c = [(0u32, 0f32); WIDTH];
                     let mut k = 0;
                     let mut m = mask;

@@ -12,8 +12,7 @@ use libfuzzer_sys::fuzz_target;
 use scanray_trace::{intersect_triangle32, RayPre};
 use scanray_trace::{Accel, BuildOptions};
 
-#[path = "grid_mesh.rs"]
-mod grid_mesh;
+use scanray_testkit::grid_mesh;
 
 fuzz_target!(|data: &[u8]| {
     let Some((positions, indices, mut rays)) = grid_mesh::decode(data) else {

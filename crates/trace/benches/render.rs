@@ -6,8 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use scanray_trace::{render, RenderOptions};
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use scanray_testkit::scenes as common;
 
 fn bench_render(c: &mut Criterion) {
     let scene = common::demo_scene(320, 240, 1, 1.0);

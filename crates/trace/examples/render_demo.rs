@@ -1,8 +1,7 @@
 //! Renders the tests' demo-like scene and prints rays and time; for profiling:
 //! `cargo run --release -p scanray-trace --example render_demo -- 640 480 1 [threads] [repeats]`.
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use scanray_testkit::scenes as common;
 
 use scanray_trace::{render, RenderOptions};
 

@@ -2,10 +2,10 @@
 //! independently in rational arithmetic (integer inputs, i128 cross-multiplication), with
 //! ±0 direction components, origins on slab planes, and rays through box edges and corners.
 
-mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
+use scanray_testkit::scenes as common;
 use scanray_trace::AxisBox;
 use scanray_trace::{DVec3, Ray, Shape};
 

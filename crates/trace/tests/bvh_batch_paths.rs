@@ -5,7 +5,7 @@
 //! `bvh_brute_force.rs`). The ray sets mix camera-like coherent groups, random incoherent
 //! rays, rays with finite `t` ranges and rays that cannot be traced (NaN, zero direction).
 
-mod support;
+use scanray_testkit::bvh as support;
 
 use scanray_trace::{Accel, Hit32, Ray32};
 use support::*;

@@ -3,12 +3,11 @@
 //! same `t`), identical occlusion; the wide BVH's SIMD and scalar backends bit-identical;
 //! the binary BVH identical in `t`; multi-threaded batches identical to single-threaded.
 
-mod support;
+use scanray_testkit::bvh as support;
 
 /// The `accel_brute_force` fuzz target's input format (seeded cases and a saved input are
 /// decoded exactly as the fuzzer decodes them).
-#[path = "../../../fuzz/fuzz_targets/grid_mesh.rs"]
-mod grid_mesh;
+use scanray_testkit::grid_mesh;
 
 use rand::Rng;
 use scanray_trace::{intersect_triangle32, RayPre};

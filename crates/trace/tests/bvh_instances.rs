@@ -5,7 +5,7 @@
 //!   over the transformed triangles (f64 watertight [`Triangle`]) hits: same object and
 //!   `t` within 1e-5 relative, away from triangle edges (where f32 and f64 may differ).
 
-mod support;
+use scanray_testkit::bvh as support;
 
 use glam::DVec3;
 use rand::Rng;

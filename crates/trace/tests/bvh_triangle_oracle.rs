@@ -3,7 +3,7 @@
 //! unambiguous; `t` within 1e-5 relative. (Packets of eight are checked against the scalar
 //! kernel by the crate's unit tests.)
 
-mod support;
+use scanray_testkit::bvh as support;
 
 use scanray_trace::{intersect_triangle32, RayPre};
 use support::*;

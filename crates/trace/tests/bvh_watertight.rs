@@ -2,7 +2,7 @@
 //! from inside, must hit (a closed surface surrounds the origin): 0 leaks out of > 100k.
 //! From outside, rays aimed at a vertex must hit at or before it.
 
-mod support;
+use scanray_testkit::bvh as support;
 
 use rand::Rng;
 use scanray_trace::{Accel, Ray32};

@@ -2,10 +2,10 @@
 //! integer orientation predicates (even-odd = odd winding), on integer polygons in axis
 //! planes and in a tilted plane, including vertices lying on the parity half-line.
 
-mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
+use scanray_testkit::scenes as common;
 use scanray_trace::{DVec3, Ray, Shape};
 use scanray_trace::{Polygon, ShapeError};
 

@@ -1,8 +1,8 @@
 //! Whole-image properties: bit-identical for any thread count, scale invariance at 1e-3 and
 //! 1e3, the sample pattern's determinism, progress reporting and error cases.
 
-mod common;
 use common::{demo_scene, srgb8, v};
+use scanray_testkit::scenes as common;
 use scanray_trace::Object;
 use scanray_trace::Sphere;
 use scanray_trace::TraceError;

@@ -2,8 +2,8 @@
 //! terms, pure ambient, mirrors seeing a known colour, the depth rule, shadows, and Snell's
 //! law through a glass slab.
 
-mod common;
 use common::v;
+use scanray_testkit::scenes as common;
 use scanray_trace::CameraFrame;
 use scanray_trace::*;
 use scanray_trace::{refract, Tracer};

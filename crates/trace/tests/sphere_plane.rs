@@ -2,10 +2,10 @@
 //! and directions, whose hit/miss decision is an exact i128 sign and whose t is then
 //! computed from the exact integers in a different closed form.
 
-mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
+use scanray_testkit::scenes as common;
 use scanray_trace::{DVec3, Ray, Shape};
 use scanray_trace::{Plane, Sphere};
 

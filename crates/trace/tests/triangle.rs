@@ -1,10 +1,10 @@
 //! Triangle against Cramer's rule in exact i128 arithmetic (Shirley §4.4.2), and the
 //! watertightness guarantee on closed meshes with exactly representable vertices.
 
-mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
+use scanray_testkit::scenes as common;
 use scanray_trace::{intersect_triangle, ShearedRay, Triangle};
 use scanray_trace::{DVec3, Ray, Shape};
 

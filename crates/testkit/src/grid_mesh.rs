@@ -1,6 +1,6 @@
-// Shared decoding of fuzz bytes into a grid mesh and rays: the `accel_brute_force` target's
-// input format. The trace crate's `bvh_brute_force` test includes this file to replay saved
-// inputs and to build seeded meshes of the same kind, so the two cannot drift apart.
+//! Decoding of fuzz bytes into a grid mesh and rays: the `accel_brute_force` target's input
+//! format. The trace crate's `bvh_brute_force` test uses it to replay saved inputs and to
+//! build seeded meshes of the same kind.
 
 use scanray_trace::Ray32;
 

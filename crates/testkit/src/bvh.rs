@@ -1,5 +1,4 @@
 //! Shared helpers of the BVH tests: seeded meshes and rays, and the brute-force oracle.
-#![allow(dead_code)]
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;

@@ -1,11 +1,12 @@
 //! Shared test fixtures: a demo-like scene builder with a scale factor, and 8-bit encoding.
-#![allow(dead_code)]
 
-use scanray_trace::DVec3;
-use scanray_trace::*;
-use scanray_trace::{AxisBox, Plane, Polygon, Sphere, Triangle};
+use scanray_trace::{
+    AxisBox, Camera, DVec3, ImageSettings, Light, Material, Object, Plane, Polygon, Scene, Shape,
+    Sphere, Triangle, World,
+};
 use std::sync::Arc;
 
+/// `DVec3::new(x, y, z)`, short for fixtures.
 pub fn v(x: f64, y: f64, z: f64) -> DVec3 {
     DVec3::new(x, y, z)
 }
@@ -43,7 +44,7 @@ pub fn demo_scene(width: u32, height: u32, samples: u32, s: f64) -> Scene {
         Material::with_color(v(0.2, 0.3, 0.9)),
     ];
     materials[1].ambient = 0.15;
-    let obj = |shape: Arc<dyn scanray_trace::Shape>, material| Object { shape, material };
+    let obj = |shape: Arc<dyn Shape>, material| Object { shape, material };
     let objects = vec![
         obj(
             Arc::new(Plane::from_normal_point(DVec3::Y, v(0.0, 0.0, 0.0) * s).unwrap()),

@@ -7,8 +7,8 @@
 //! with direction normalize(a·u + b·v − w).
 
 use crate::error::TraceError;
+use crate::ray::Ray;
 use crate::scene::Camera;
-use crate::Ray;
 use glam::DVec3;
 
 /// The camera's orthonormal frame and image mapping, computed once per render.

@@ -110,6 +110,6 @@ pub use sample::SamplePattern;
 pub use scene::{Camera, ImageSettings, Light, Material, Object, Scene, World};
 pub use shade::{reflect, refract, Tracer};
 pub use shape::{
-    intersect_triangle, AxisBox, MeshData, MeshShape, MeshTransform, Plane, Polygon, Shape,
-    ShapeError, ShearedRay, Sphere, TransformError, Triangle, TriangleHit,
+    intersect_triangle, AxisBox, MeshData, MeshShape, MeshTransform, Plane, Polygon, Primitive,
+    Shape, ShapeError, ShearedRay, Sphere, TransformError, Triangle, TriangleHit,
 };

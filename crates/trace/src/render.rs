@@ -146,8 +146,8 @@ pub fn validate(scene: &Scene) -> Result<(), TraceError> {
     Ok(())
 }
 
-/// Renders `scene` by the shading contract ([`crate::shade`]) and sample pattern
-/// ([`crate::sample`]).
+/// Renders `scene` by the shading contract ([`crate::Tracer`]) and sample pattern
+/// ([`crate::SamplePattern`]).
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<Image, TraceError> {
     validate(scene)?;
     match opts.threads {

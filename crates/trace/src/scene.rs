@@ -5,7 +5,7 @@
 //! diffuse 0.6, specular 0, shininess 40, reflect 0, transmit 0, ior 1 (POV-Ray's finish
 //! defaults); background black; ambient light \[1,1,1\].
 
-use crate::Shape;
+use crate::shape::Shape;
 use glam::DVec3;
 use std::sync::Arc;
 

@@ -33,9 +33,9 @@
 //!   object's when it names an existing material.
 
 use crate::intersect::SceneIntersector;
+use crate::ray::Ray;
 use crate::robust::offset_ray_origin;
 use crate::scene::{Light, Material, Scene};
-use crate::Ray;
 use glam::DVec3;
 
 /// A light prepared for shading.

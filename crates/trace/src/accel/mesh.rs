@@ -24,7 +24,7 @@ use std::fmt;
 
 /// Rays per parallel work item.
 const CHUNK: usize = 512;
-/// Rays per coherence decision (see [`Accel::trace_chunk`]).
+/// Rays per coherence decision (see [`Accel::intersect_chunk`]).
 const GROUP: usize = 64;
 
 thread_local! {
@@ -320,7 +320,7 @@ impl Accel {
     /// True when the rays of a group are coherent: every sampled direction (every 8th ray
     /// and the last) within about 8° of the first one (`d·d₀ ≥ 0.99·|d|·|d₀|`). Such groups (camera rays, shadow rays of
     /// neighbouring pixels toward one light) mostly revisit cached nodes and are traced one
-    /// ray at a time; the others are traced [`super::bvh8::IN_FLIGHT`] rays interleaved, so
+    /// ray at a time; the others are traced several rays interleaved, so
     /// their cache misses overlap (Embree leaves this choice to the caller through its
     /// coherent/incoherent query flags; here it is made from the rays). Both ways give
     /// identical results; only the speed differs.

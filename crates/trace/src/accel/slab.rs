@@ -129,7 +129,6 @@ fn inv_clamped(d: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::accel::triangle::RayPre;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
@@ -190,9 +189,6 @@ mod tests {
             match TravRay::new(&ray) {
                 None => assert!(w.iter().all(|&x| x == 0.0)),
                 Some(t) => {
-                    // The triangle setup's own inverse direction is the same clamp.
-                    let pre = RayPre::new([0.0; 3], [w[0], w[1], w[2]]);
-                    assert_eq!(pre.idir.map(f32::to_bits), t.idir.map(f32::to_bits));
                     for a in 0..3 {
                         assert_eq!(t.idir[a].to_bits(), inv_clamped(w[a]).to_bits(), "{w:?}");
                         let near = if t.idir[a] < 0.0 { a + 3 } else { a };

@@ -32,7 +32,7 @@ pub struct RayPre {
     /// Shear `(dir[kx]/dir[kz], dir[ky]/dir[kz], 1/dir[kz])`.
     pub s: [f32; 3],
     /// `1/dir`, clamped to ±`f32::MAX` exactly as the BVH's slab test clamps it
-    /// ([`super::slab::TravRay`]), for [`RayPre::box_entry`].
+    /// (`TravRay`), for [`RayPre::box_entry`].
     pub idir: [f32; 3],
 }
 
@@ -361,5 +361,51 @@ impl Tri8 {
             }
         }
         (mask, ts, us, vs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RayPre;
+    use crate::accel::ray32::Ray32;
+    use crate::accel::slab::TravRay;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    #[test]
+    fn inverse_direction_is_the_slab_tests_clamp() {
+        let special = [
+            0.0f32,
+            -0.0,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            1e-45,
+            -1e-45,
+            1e-39,
+            2.9e-39,
+            -2.9e-39,
+            1.0,
+            -3.5,
+            f32::MAX,
+            -f32::MAX,
+        ];
+        let mut r = Pcg64::seed_from_u64(11);
+        let mut values: Vec<f32> = special.to_vec();
+        values.extend(
+            (0..3000)
+                .map(|_| f32::from_bits(r.gen::<u32>()))
+                .filter(|x| x.is_finite()),
+        );
+        for w in values.windows(3) {
+            let ray = Ray32::new([0.0; 3], [w[0], w[1], w[2]]);
+            match TravRay::new(&ray) {
+                None => assert!(w.iter().all(|&x| x == 0.0)),
+                Some(t) => {
+                    // The triangle setup's own inverse direction is the same clamp.
+                    let pre = RayPre::new([0.0; 3], [w[0], w[1], w[2]]);
+                    assert_eq!(pre.idir.map(f32::to_bits), t.idir.map(f32::to_bits));
+                }
+            }
+        }
     }
 }

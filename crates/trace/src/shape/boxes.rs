@@ -12,9 +12,11 @@
 //! misses. The hit point is snapped onto the face's plane, so its error along the face
 //! normal is exactly zero.
 
+use super::Shape;
 use super::{check_finite, ShapeError};
+use crate::aabb::Aabb;
+use crate::ray::{Hit, Ray, Surface};
 use crate::robust::gamma;
-use crate::{Aabb, Hit, Ray, Shape, Surface};
 use glam::DVec3;
 
 /// An axis-aligned box `[min, max]` with outward normals.

@@ -16,9 +16,11 @@
 //! `(b−a)×(c−a)` transformed by the inverse transpose; the shading normal interpolates the
 //! vertex normals when the mesh has them, turned to the geometric normal's side.
 
+use super::Shape;
+use crate::aabb::Aabb;
 use crate::accel::{Accel, AccelError, Ray32};
+use crate::ray::{Hit, Ray, Surface};
 use crate::robust::{f32_down, f32_up};
-use crate::{Aabb, Hit, Ray, Shape, Surface};
 use glam::{DAffine3, DMat3, DVec3};
 use std::sync::Arc;
 

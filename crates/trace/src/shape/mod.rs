@@ -17,7 +17,8 @@
 //!   onto the box face, interpolated from the triangle's vertices), which is what makes
 //!   [`crate::robust::offset_ray_origin`] free of self-intersection at any scale.
 
-use crate::{Aabb, Hit, Ray, Surface};
+use crate::aabb::Aabb;
+use crate::ray::{Hit, Ray, Surface};
 use std::fmt;
 
 mod boxes;

@@ -5,9 +5,11 @@
 //! nothing of it. The hit point is projected back onto the plane, which bounds its distance
 //! from the plane by a few ulps of |p| and |D| whatever the ray's length.
 
+use super::Shape;
 use super::{check_finite, ShapeError};
+use crate::aabb::Aabb;
+use crate::ray::{Hit, Ray, Surface};
 use crate::robust::gamma;
-use crate::{Aabb, Hit, Ray, Shape, Surface};
 use glam::DVec3;
 
 /// A plane n·x = D with unit normal n; its geometric normal is the given normal (or (A,B,C)).

@@ -15,15 +15,17 @@
 //!   even-odd rule. Points exactly on an edge may go either way.
 
 use super::plane::plane_point;
+use super::Shape;
 use super::{check_finite, max_dim, ShapeError};
-use crate::{Aabb, Hit, Ray, Shape, Surface};
+use crate::aabb::Aabb;
+use crate::ray::{Hit, Ray, Surface};
 use glam::DVec3;
 
 /// A planar polygon with geometric normal Newell's normal in vertex order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polygon {
     vertices: Vec<DVec3>,
-    /// The vertices projected by dropping `drop_axis`: (u, v) = (p[ua], p[va]).
+    /// The vertices projected by dropping `drop_axis`: (u, v) = `(p[ua], p[va])`.
     proj: Vec<[f64; 2]>,
     normal: DVec3,
     d: f64,

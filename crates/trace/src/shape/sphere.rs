@@ -10,9 +10,11 @@
 //! The surface point is re-projected onto the sphere (pbrt-v4 §6.8.5), so its error bound is
 //! a few ulps of |p − c| plus the rounding of adding the centre back.
 
+use super::Shape;
 use super::{check_finite, ShapeError};
+use crate::aabb::Aabb;
+use crate::ray::{Hit, Ray, Surface};
 use crate::robust::gamma;
-use crate::{Aabb, Hit, Ray, Shape, Surface};
 use glam::DVec3;
 
 /// A sphere with outward normals.

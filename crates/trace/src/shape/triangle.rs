@@ -24,9 +24,11 @@
 //! rounding error (§6.8.4), so a secondary ray from an offset origin never re-hits the
 //! triangle it leaves. A ray in the triangle's plane (U + V + W = 0) misses.
 
+use super::Shape;
 use super::{check_finite, max_dim, ShapeError};
+use crate::aabb::Aabb;
+use crate::ray::{Hit, Ray, Surface};
 use crate::robust::{diff_of_products, gamma};
-use crate::{Aabb, Hit, Ray, Shape, Surface};
 use glam::DVec3;
 
 /// A ray prepared for watertight triangle tests: the permutation and shear of Woop et al.

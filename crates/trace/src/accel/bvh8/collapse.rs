@@ -8,12 +8,12 @@
 //! every triangle of the leaf order lands in exactly one packet lane, and every wide node
 //! fills its lanes from 0.
 
-use super::node::{leaf_ref, Node8, PACKET, WIDTH};
-use super::Bvh8;
+use super::node::{leaf_ref, Bvh8, Node8, PACKET, WIDTH};
 use crate::accel::build::{Box3, BuildNode};
 use crate::accel::triangle::Tri8;
 
-/// The cost model of the SAH-optimal collapse ([`Bvh8::collapse_with`]).
+/// The cost model of the eight-wide BVH's SAH-optimal collapse
+/// ([`BuildOptions::collapse`](crate::BuildOptions::collapse)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CollapseParams {
     /// SAH cost of a wide node test relative to one packet test.

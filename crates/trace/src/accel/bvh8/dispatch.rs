@@ -3,7 +3,7 @@
 //! that level's target features) and picks the best level the CPU has. Results never
 //! depend on the level.
 
-use super::Bvh8;
+use super::node::Bvh8;
 use crate::accel::ray32::{Hit32, Ray32};
 use crate::accel::simd::{self, Isa, LaneKernel, Lanes8};
 

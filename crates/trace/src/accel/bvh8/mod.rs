@@ -3,7 +3,7 @@
 //! [`Lanes8`](crate::accel::simd::Lanes8) backend (AVX2 when the CPU has it, a scalar
 //! fallback otherwise), so a leaf of up to eight triangles costs one packet test.
 //!
-//! - [`node`]: the node layout and the leaf encoding of child references.
+//! - [`node`]: the node layout, the leaf encoding of child references, and [`Bvh8`].
 //! - [`collapse`]: binary tree → eight-wide tree (SAH-optimal or greedy).
 //! - [`traverse`]: one-ray closest-hit and any-hit traversal.
 //! - [`stream`]: the same traversals with several rays interleaved.
@@ -25,22 +25,11 @@ mod work;
 
 pub use collapse::CollapseParams;
 pub(crate) use dispatch::{intersect8, intersect8_stream, occluded8, occluded8_stream};
-pub(crate) use node::{leaf_range, Node8, LEAF, WIDTH};
+#[cfg(test)]
+pub(crate) use node::Node8;
+pub(crate) use node::{leaf_range, Bvh8, LEAF, WIDTH};
 pub(crate) use traverse::STACK8;
 pub use work::TraversalWork;
-
-use crate::accel::triangle::Tri8;
-
-/// The eight-wide BVH over triangle packets.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct Bvh8 {
-    /// Nodes, depth first.
-    pub nodes: Vec<Node8>,
-    /// Triangle packets in traversal order.
-    pub tris: Vec<Tri8>,
-    /// Root reference (inner index or leaf), `None` for an empty mesh.
-    pub root: Option<u32>,
-}
 
 #[cfg(test)]
 mod tests;

@@ -12,6 +12,7 @@
 use crate::accel::build::Box3;
 use crate::accel::simd::Lanes8;
 use crate::accel::slab::{outward, TravRay, SLAB_SCALE};
+use crate::accel::triangle::Tri8;
 
 /// Children per node.
 pub const WIDTH: usize = 8;
@@ -108,3 +109,14 @@ impl Node8 {
 
 /// Triangles per leaf packet.
 pub const PACKET: u32 = 8;
+
+/// The eight-wide BVH over triangle packets.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Bvh8 {
+    /// Nodes, depth first.
+    pub nodes: Vec<Node8>,
+    /// Triangle packets in traversal order.
+    pub tris: Vec<Tri8>,
+    /// Root reference (inner index or leaf), `None` for an empty mesh.
+    pub root: Option<u32>,
+}

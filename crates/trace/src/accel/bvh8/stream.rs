@@ -3,15 +3,14 @@
 //! work of the others (group prefetching). Each ray runs exactly the one-ray algorithm of
 //! [`super::traverse`], so results are identical to tracing the rays one by one.
 
-use super::node::{leaf_range, LEAF, WIDTH};
+use super::node::{leaf_range, Bvh8, LEAF, WIDTH};
 use super::traverse::STACK8;
-use super::Bvh8;
 use crate::accel::ray32::{Hit32, Ray32};
 use crate::accel::simd::{prefetch_lines, Lanes8};
 use crate::accel::slab::{TravRay, SLAB_SCALE};
 use crate::accel::triangle::{RayPre, Tri8};
 
-/// Cache lines of a [`Tri8`] packet (and one more than a [`Node8`]'s four).
+/// Cache lines of a [`Tri8`] packet (and one more than a [`Node8`](super::node::Node8)'s four).
 const PREFETCH_LINES: usize = std::mem::size_of::<Tri8>() / 64;
 const _: () =
     assert!(std::mem::size_of::<Tri8>().is_multiple_of(64) && std::mem::align_of::<Tri8>() == 64);

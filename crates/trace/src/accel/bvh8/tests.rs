@@ -1,10 +1,11 @@
 //! The collapse's invariants and cost, the branch-free child order, and every lane backend
 //! (those the CPU has) and the interleaved traversals against the scalar one-ray reference
 //! `intersect_with::<Scalar8>`, bit for bit.
+use super::collapse::CollapseParams;
 use super::dispatch::{intersect8_isa, intersect8_stream_isa, occluded8_isa, occluded8_stream_isa};
+use super::node::Bvh8;
 use super::node::{leaf_range, Node8, LEAF, WIDTH};
 use super::stream::{place_children, IN_FLIGHT};
-use super::{Bvh8, CollapseParams};
 use crate::accel::build::{build, Box3, BuildParams, PrimRef};
 use crate::accel::ray32::{Hit32, Ray32};
 use crate::accel::simd::{Isa, Scalar8};

@@ -6,15 +6,14 @@
 //! when a closer hit is known. Any hit: the same test, no ordering, first triangle found
 //! wins.
 
-use super::node::{leaf_range, LEAF, WIDTH};
-use super::Bvh8;
+use super::node::{leaf_range, Bvh8, LEAF, WIDTH};
 use crate::accel::ray32::{Hit32, Ray32};
 use crate::accel::simd::Lanes8;
 use crate::accel::slab::{TravRay, SLAB_SCALE};
 use crate::accel::triangle::RayPre;
 
 /// Traversal stack entries: a node adds at most [`WIDTH`] entries and the build bounds
-/// the depth by 40 + 27 levels (see [`super::build`]), so 8 · 67 = 536 always suffice.
+/// the depth by 40 + 27 levels (see [`crate::accel::build`]), so 8 · 67 = 536 always suffice.
 pub const STACK8: usize = 640;
 
 /// `stack` as a fixed array of [`STACK8`] entries (grown once, then reused), so that

@@ -2,8 +2,7 @@
 //! [`super::traverse`] (same order, same culling) with counters instead of results. The
 //! scalar backend runs it, which gives the same masks as every other backend.
 
-use super::node::{leaf_range, LEAF, WIDTH};
-use super::Bvh8;
+use super::node::{leaf_range, Bvh8, LEAF, WIDTH};
 use crate::accel::ray32::Ray32;
 use crate::accel::simd::Scalar8;
 use crate::accel::slab::{TravRay, SLAB_SCALE};

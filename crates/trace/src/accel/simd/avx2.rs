@@ -2,7 +2,7 @@
 //! [`LaneKernel`] with it. Private to [`super`]: only reachable through [`super::run`],
 //! after runtime detection.
 
-use super::{LaneKernel, Lanes8};
+use super::lanes::{LaneKernel, Lanes8};
 use core::arch::x86_64::*;
 
 /// Eight lanes in a `__m256`. A value only exists inside a kernel started by

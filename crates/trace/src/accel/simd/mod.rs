@@ -25,47 +25,11 @@
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+mod lanes;
 mod scalar;
 
+pub(crate) use lanes::{LaneKernel, Lanes8};
 pub(crate) use scalar::Scalar8;
-
-/// Eight f32 lanes: the operations of the node test and the triangle-packet kernel.
-pub(crate) trait Lanes8: Copy {
-    /// All lanes `x`.
-    fn splat(x: f32) -> Self;
-    /// From an array.
-    fn load(a: &[f32; 8]) -> Self;
-    /// To an array.
-    fn store(self) -> [f32; 8];
-    /// Lane-wise difference.
-    fn sub(self, o: Self) -> Self;
-    /// Lane-wise product.
-    fn mul(self, o: Self) -> Self;
-    /// Lane-wise minimum, `a < b ? a : b` (inputs never NaN).
-    fn min(self, o: Self) -> Self;
-    /// Lane-wise maximum, `a > b ? a : b` (inputs never NaN).
-    fn max(self, o: Self) -> Self;
-    /// Bit `i` set when lane `i` has `self <= o`.
-    fn le(self, o: Self) -> u32;
-    /// Bit `i` set when lane `i` has `self < o`.
-    fn lt(self, o: Self) -> u32;
-    /// Lane-wise sum.
-    fn add(self, o: Self) -> Self;
-    /// Bit `i` set when lane `i` has `self == o`.
-    fn eq(self, o: Self) -> u32;
-    /// `self` with its sign bit flipped in the lanes where `s`'s sign bit is set (an exact
-    /// negation there, for every non-NaN value).
-    fn xor_sign(self, s: Self) -> Self;
-}
-
-/// Code generic over the lane backend, run by [`run`] with the backend of a level.
-pub(crate) trait LaneKernel {
-    /// What the kernel returns.
-    type Output;
-    /// Runs the kernel with lanes `N`. Implementations should be `#[inline(always)]`, so
-    /// that the backend's operations are inlined into the `#[target_feature]` caller.
-    fn run<N: Lanes8>(self) -> Self::Output;
-}
 
 /// Runs `kernel` with the lane backend of `isa` (or the best level below it this CPU has):
 /// the AVX-512 or AVX2 compilation of the AVX2 backend, else [`Scalar8`].

@@ -2,7 +2,7 @@
 //! loop over the lanes with the very IEEE operation (and SSE's `min`/`max` rule) the vector
 //! backends use, so it is the bit-exact reference they are tested against.
 
-use super::Lanes8;
+use super::lanes::Lanes8;
 
 /// The scalar reference backend for eight lanes.
 #[derive(Debug, Clone, Copy, PartialEq)]

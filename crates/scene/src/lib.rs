@@ -4,21 +4,23 @@
 //! [`SceneError`] whose `Display` is one line, `file:line:column: message`, pointing at the
 //! key or value at fault (a missing key points at its table). Invalid input never panics.
 //!
-//! - [`node`]: the TOML text as a tree in which every key and value keeps its span.
-//! - [`reader`]: typed, located reading of one table.
-//! - [`parse`]: the sections (`camera`, `image`, `world`, `materials`, `lights`).
-//! - [`objects`]: `[[objects]]`, one match arm per type.
-//! - [`demo`]: the built-in demo scene.
+//! Modules (private; the API is re-exported here):
+//! - `node`: the TOML text as a tree in which every key and value keeps its span.
+//! - `reader`: typed, located reading of one table.
+//! - `parse`: the sections (`camera`, `image`, `world`, `materials`, `lights`).
+//! - `objects`: `[[objects]]`, one match arm per type; `mesh_object`: mesh objects.
+//! - `demo`: the built-in demo scene ([`demo_scene`], [`DEMO_TOML`]).
 #![forbid(unsafe_code)]
 
-pub mod demo;
-pub mod error;
-pub mod mesh_object;
-pub mod node;
-pub mod objects;
-pub mod parse;
-pub mod reader;
+mod demo;
+mod error;
+mod mesh_object;
+mod node;
+mod objects;
+mod parse;
+mod reader;
 
+pub use demo::{demo_scene, DEMO_TOML};
 pub use error::SceneError;
 pub use parse::{
     check_image, load_scene, load_scene_with_warnings, parse_scene, parse_scene_with_warnings,

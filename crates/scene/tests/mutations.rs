@@ -4,7 +4,7 @@
 //! `m.toml:LINE:COL: message` on one line, with LINE within the text.
 
 use proptest::prelude::*;
-use scanray_scene::demo::DEMO_TOML;
+use scanray_scene::DEMO_TOML;
 use scanray_scene::parse_scene;
 use std::path::Path;
 

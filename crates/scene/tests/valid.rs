@@ -1,7 +1,7 @@
 //! Valid scenes parse to exactly the values written, with the documented defaults for the
 //! rest; every example scene and the built-in demo parse.
 
-use scanray_scene::demo::demo_scene;
+use scanray_scene::demo_scene;
 use scanray_scene::parse_scene;
 use scanray_trace::{DVec3, Ray};
 use scanray_trace::{Light, Material};

@@ -66,7 +66,7 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
 
     let (mut scene, warnings) = match &args.scene {
         Some(path) => scanray_scene::load_scene_with_warnings(path)?,
-        None => (scanray_scene::demo::demo_scene()?, Vec::new()),
+        None => (scanray_scene::demo_scene()?, Vec::new()),
     };
     for w in &warnings {
         eprintln!("scanray: warning: {w}");

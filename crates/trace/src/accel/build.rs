@@ -81,6 +81,21 @@ pub struct PrimRef {
     pub index: u32,
 }
 
+impl PrimRef {
+    /// Triangle `index` with corners `tri`, bounded by their exact f32 min and max.
+    #[inline]
+    pub fn triangle(index: u32, tri: [[f32; 3]; 3]) -> Self {
+        let [a, b, c] = tri.map(Vec3A::from);
+        PrimRef {
+            bounds: Box3 {
+                min: a.min(b).min(c),
+                max: a.max(b).max(c),
+            },
+            index,
+        }
+    }
+}
+
 /// A node of the binary build tree.
 #[derive(Debug)]
 pub enum BuildNode {

@@ -170,16 +170,7 @@ impl Accel {
         let prims: Vec<PrimRef> = (0..indices.len())
             .into_par_iter()
             .with_min_len(4096)
-            .map(|i| {
-                let [a, b, c] = corners(i).map(Vec3A::from);
-                PrimRef {
-                    bounds: Box3 {
-                        min: a.min(b).min(c),
-                        max: a.max(b).max(c),
-                    },
-                    index: i as u32,
-                }
-            })
+            .map(|i| PrimRef::triangle(i as u32, corners(i)))
             .collect();
         let tree = build(prims, opts.params);
         let Some(root) = tree.root.as_ref() else {

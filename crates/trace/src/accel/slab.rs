@@ -126,6 +126,36 @@ fn inv_clamped(d: f32) -> f32 {
     }
 }
 
+/// Direction components for tests of the inverse-direction clamp: zeros of both signs,
+/// subnormals, the extremes, and seeded random finite bit patterns.
+#[cfg(test)]
+pub(crate) fn direction_components() -> Vec<f32> {
+    use rand::{Rng, SeedableRng};
+    let special = [
+        0.0f32,
+        -0.0,
+        f32::MIN_POSITIVE,
+        -f32::MIN_POSITIVE,
+        1e-45,
+        -1e-45,
+        1e-39,
+        2.9e-39,
+        -2.9e-39,
+        1.0,
+        -3.5,
+        f32::MAX,
+        -f32::MAX,
+    ];
+    let mut r = rand_pcg::Pcg64::seed_from_u64(11);
+    let mut values: Vec<f32> = special.to_vec();
+    values.extend(
+        (0..3000)
+            .map(|_| f32::from_bits(r.gen::<u32>()))
+            .filter(|x| x.is_finite()),
+    );
+    values
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,28 +192,7 @@ mod tests {
 
     #[test]
     fn packed_inverse_direction_equals_the_scalar_clamp() {
-        let special = [
-            0.0f32,
-            -0.0,
-            f32::MIN_POSITIVE,
-            -f32::MIN_POSITIVE,
-            1e-45,
-            -1e-45,
-            1e-39,
-            2.9e-39,
-            -2.9e-39,
-            1.0,
-            -3.5,
-            f32::MAX,
-            -f32::MAX,
-        ];
-        let mut r = Pcg64::seed_from_u64(11);
-        let mut values: Vec<f32> = special.to_vec();
-        values.extend(
-            (0..3000)
-                .map(|_| f32::from_bits(r.gen::<u32>()))
-                .filter(|x| x.is_finite()),
-        );
+        let values = direction_components();
         for w in values.windows(3) {
             let ray = Ray32::new([0.0; 3], [w[0], w[1], w[2]]);
             match TravRay::new(&ray) {

@@ -368,44 +368,24 @@ impl Tri8 {
 mod tests {
     use super::RayPre;
     use crate::accel::ray32::Ray32;
-    use crate::accel::slab::TravRay;
-    use rand::{Rng, SeedableRng};
-    use rand_pcg::Pcg64;
+    use crate::accel::slab::{direction_components, TravRay};
 
     #[test]
     fn inverse_direction_is_the_slab_tests_clamp() {
-        let special = [
-            0.0f32,
-            -0.0,
-            f32::MIN_POSITIVE,
-            -f32::MIN_POSITIVE,
-            1e-45,
-            -1e-45,
-            1e-39,
-            2.9e-39,
-            -2.9e-39,
-            1.0,
-            -3.5,
-            f32::MAX,
-            -f32::MAX,
-        ];
-        let mut r = Pcg64::seed_from_u64(11);
-        let mut values: Vec<f32> = special.to_vec();
-        values.extend(
-            (0..3000)
-                .map(|_| f32::from_bits(r.gen::<u32>()))
-                .filter(|x| x.is_finite()),
-        );
-        for w in values.windows(3) {
-            let ray = Ray32::new([0.0; 3], [w[0], w[1], w[2]]);
-            match TravRay::new(&ray) {
-                None => assert!(w.iter().all(|&x| x == 0.0)),
-                Some(t) => {
-                    // The triangle setup's own inverse direction is the same clamp.
-                    let pre = RayPre::new([0.0; 3], [w[0], w[1], w[2]]);
-                    assert_eq!(pre.idir.map(f32::to_bits), t.idir.map(f32::to_bits));
-                }
+        let values = direction_components();
+        let mut checked = 0;
+        for d in values.windows(3).map(|w| [w[0], w[1], w[2]]) {
+            // (Only all-zero directions have no traversal constants.)
+            if let Some(t) = TravRay::new(&Ray32::new([0.0; 3], d)) {
+                let pre = RayPre::new([0.0; 3], d);
+                assert_eq!(
+                    pre.idir.map(f32::to_bits),
+                    t.idir.map(f32::to_bits),
+                    "{d:?}"
+                );
+                checked += 1;
             }
         }
+        assert!(checked > 2000);
     }
 }

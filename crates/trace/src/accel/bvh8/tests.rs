@@ -6,10 +6,9 @@ use super::dispatch::{intersect8_isa, intersect8_stream_isa, occluded8_isa, occl
 use super::node::Bvh8;
 use super::node::{leaf_range, Node8, LEAF, WIDTH};
 use super::stream::{place_children, IN_FLIGHT};
-use crate::accel::build::{build, Box3, BuildParams, PrimRef};
+use crate::accel::build::{build, BuildParams, PrimRef};
 use crate::accel::ray32::{Hit32, Ray32};
 use crate::accel::simd::{Isa, Scalar8};
-use glam::Vec3A;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -28,16 +27,7 @@ fn bvh_with(tris: &[[[f32; 3]; 3]], params: BuildParams, greedy: bool) -> Bvh8 {
     let prims = tris
         .iter()
         .enumerate()
-        .map(|(i, t)| {
-            let [a, b, c] = t.map(Vec3A::from);
-            PrimRef {
-                bounds: Box3 {
-                    min: a.min(b).min(c),
-                    max: a.max(b).max(c),
-                },
-                index: i as u32,
-            }
-        })
+        .map(|(i, t)| PrimRef::triangle(i as u32, *t))
         .collect();
     let tree = build(prims, params);
     let tri = |k: usize| (tris[tree.order[k] as usize], tree.order[k]);

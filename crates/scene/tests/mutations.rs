@@ -4,8 +4,8 @@
 //! `m.toml:LINE:COL: message` on one line, with LINE within the text.
 
 use proptest::prelude::*;
-use scanray_scene::DEMO_TOML;
 use scanray_scene::parse_scene;
+use scanray_scene::DEMO_TOML;
 use std::path::Path;
 
 /// Replacement tokens that stress the reader: bad numbers, wrong types, syntax.

@@ -5,9 +5,9 @@
 //! `bvh_brute_force.rs`). The ray sets mix camera-like coherent groups, random incoherent
 //! rays, rays with finite `t` ranges and rays that cannot be traced (NaN, zero direction).
 
-mod support;
+use scanray_testkit::bvh as support;
 
-use scanray_trace::accel::{Accel, Hit32, Ray32};
+use scanray_trace::{Accel, Hit32, Ray32};
 use support::*;
 
 /// Coherent camera rays: one origin, a small grid of directions toward the mesh.

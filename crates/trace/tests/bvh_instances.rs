@@ -5,13 +5,13 @@
 //!   over the transformed triangles (f64 watertight [`Triangle`]) hits: same object and
 //!   `t` within 1e-5 relative, away from triangle edges (where f32 and f64 may differ).
 
-mod support;
+use scanray_testkit::bvh as support;
 
 use glam::DVec3;
 use rand::Rng;
-use scanray_trace::scene::Object;
-use scanray_trace::shape::{AxisBox, MeshData, MeshShape, MeshTransform, Plane, Sphere, Triangle};
-use scanray_trace::world::SceneIntersector;
+use scanray_trace::Object;
+use scanray_trace::SceneIntersector;
+use scanray_trace::{AxisBox, MeshData, MeshShape, MeshTransform, Plane, Sphere, Triangle};
 use scanray_trace::{Ray, Shape};
 use std::sync::Arc;
 use support::*;

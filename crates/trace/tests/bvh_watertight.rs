@@ -2,10 +2,10 @@
 //! from inside, must hit (a closed surface surrounds the origin): 0 leaks out of > 100k.
 //! From outside, rays aimed at a vertex must hit at or before it.
 
-mod support;
+use scanray_testkit::bvh as support;
 
 use rand::Rng;
-use scanray_trace::accel::{Accel, Ray32};
+use scanray_trace::{Accel, Ray32};
 use support::*;
 
 fn targets(pos: &[[f32; 3]], idx: &[[u32; 3]]) -> Vec<[f32; 3]> {

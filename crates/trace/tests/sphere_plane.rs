@@ -2,12 +2,12 @@
 //! and directions, whose hit/miss decision is an exact i128 sign and whose t is then
 //! computed from the exact integers in a different closed form.
 
-mod common;
 use common::v;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_trace::shape::{Plane, Sphere};
+use scanray_testkit::scenes as common;
 use scanray_trace::{DVec3, Ray, Shape};
+use scanray_trace::{Plane, Sphere};
 
 fn ivec(rng: &mut Pcg64, r: i64) -> [i64; 3] {
     [

@@ -22,7 +22,7 @@ pub fn default_demo() -> Result<(), CliError> {
 
 /// `s` with every control character escaped as `{:?}` would (`\n`, `\u{1b}`).
 pub fn one_line(s: &str) -> String {
-    scanray_scene::error::escape_controls(s)
+    scanray_scene::escape_controls(s)
 }
 
 /// Prints `scanray: warning: MESSAGE` on stderr, on one line.

@@ -16,7 +16,7 @@ use super::files;
 use super::output::write_atomic;
 use super::CliError;
 use scanray::npy;
-use scanray_trace::accel::{mesh::pool, Accel, BuildOptions, Hit32, Ray32};
+use scanray_trace::{thread_pool, Accel, BuildOptions, Hit32, Ray32};
 use std::io::Read;
 use std::path::Path;
 use std::path::PathBuf;
@@ -156,7 +156,7 @@ pub fn run(args: RaysArgs) -> Result<(), CliError> {
         super::warn(w);
     }
     let rays = read_rays(&args.rays)?;
-    let pool = pool(threads).map_err(|e| CliError(e.to_string()))?;
+    let pool = thread_pool(threads).map_err(|e| CliError(format!("thread pool: {e}")))?;
     let opts = BuildOptions {
         stats: args.stats,
         ..Default::default()

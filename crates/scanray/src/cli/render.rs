@@ -18,7 +18,7 @@ use super::files::{self, check_output};
 use super::image_io::{encode, Format};
 use super::output::write_atomic;
 use super::CliError;
-use scanray_trace::render::{render, RenderOptions};
+use scanray_trace::{render, RenderOptions};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -108,7 +108,7 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
             files::check_not_input(&output, &loaded.files)?;
             (loaded.scene, loaded.warnings)
         }
-        None => (scanray_scene::demo::demo_scene()?, Vec::new()),
+        None => (scanray_scene::demo_scene()?, Vec::new()),
     };
     for w in &warnings {
         super::warn(w);

@@ -81,6 +81,21 @@ pub struct PrimRef {
     pub index: u32,
 }
 
+impl PrimRef {
+    /// Triangle `index` with corners `tri`, bounded by their exact f32 min and max.
+    #[inline]
+    pub fn triangle(index: u32, tri: [[f32; 3]; 3]) -> Self {
+        let [a, b, c] = tri.map(Vec3A::from);
+        PrimRef {
+            bounds: Box3 {
+                min: a.min(b).min(c),
+                max: a.max(b).max(c),
+            },
+            index,
+        }
+    }
+}
+
 /// A node of the binary build tree.
 #[derive(Debug)]
 pub enum BuildNode {
@@ -122,8 +137,7 @@ pub struct BuildParams {
     pub block: usize,
     /// Cost of one binary traversal step relative to one block test. The default, 0.5,
     /// reflects that the eight-wide collapse turns about three binary levels into one node
-    /// test; with the SAH-optimal collapse it measured a few percent faster than 1 on the
-    /// bunny benchmark (tree SAH cost 10.40 against 11.08).
+    /// test, so a binary level costs well under one packet test.
     pub traversal_cost: f32,
 }
 

@@ -3,7 +3,7 @@
 //! Build: primitive boxes (in parallel) → binned SAH binary tree ([`super::build`]) →
 //! collapse to the eight-wide BVH ([`super::bvh8`]), triangles copied into traversal-order
 //! [`super::triangle::Tri8`] packets. Queries use AVX2 node and packet tests when the CPU
-//! has them (runtime-detected, [`super::simd::intersect8`]) and the scalar fallback
+//! has them (runtime-detected, [`super::simd::Isa`]) and the scalar fallback
 //! otherwise. Queries: closest hit ([`Accel::intersect1`]) and
 //! any hit ([`Accel::occluded1`]), and their batch forms over slices of rays, serial or on
 //! rayon's pool. Each ray is traced independently, so batch results are identical for
@@ -11,16 +11,20 @@
 
 use super::binary::BinaryBvh;
 use super::build::{build, tree_stats, Box3, BuildParams, PrimRef, TreeStats};
-use super::bvh8::{leaf_range, Bvh8, CollapseParams, LEAF, STACK8 as STACK, WIDTH};
-use super::simd::{intersect8, intersect8_stream, occluded8, occluded8_stream, Scalar8};
-use super::{Hit32, Ray32};
+use super::bvh8::{
+    intersect8, intersect8_stream, leaf_range, occluded8, occluded8_stream, Bvh8, CollapseParams,
+    TraversalWork, LEAF, STACK8 as STACK, WIDTH,
+};
+use super::ray32::{Hit32, Ray32};
+use super::simd::{self, Scalar8};
+use crate::pool::{thread_pool, PoolError};
 use glam::Vec3A;
 use rayon::prelude::*;
 use std::fmt;
 
 /// Rays per parallel work item.
 const CHUNK: usize = 512;
-/// Rays per coherence decision (see [`Accel::trace_chunk`]).
+/// Rays per coherence decision (see [`Accel::intersect_chunk`]).
 const GROUP: usize = 64;
 
 thread_local! {
@@ -46,7 +50,7 @@ pub enum AccelError {
     /// More triangles than the node encoding allows (2²⁷ packets).
     TooLarge,
     /// The thread pool could not be created.
-    ThreadPool(String),
+    ThreadPool(PoolError),
 }
 
 impl fmt::Display for AccelError {
@@ -76,8 +80,8 @@ pub struct BuildOptions {
     pub keep_binary: bool,
     /// Compute [`AccelStats`].
     pub stats: bool,
-    /// Collapse the binary tree greedily (open the largest child until eight, the first
-    /// sessions' method) instead of by the SAH-optimal cut; for comparisons.
+    /// Collapse the binary tree greedily (open the largest child until eight) instead of
+    /// by the SAH-optimal cut; for comparisons.
     pub greedy_collapse: bool,
     /// The SAH-optimal collapse's cost model.
     pub collapse: CollapseParams,
@@ -166,16 +170,7 @@ impl Accel {
         let prims: Vec<PrimRef> = (0..indices.len())
             .into_par_iter()
             .with_min_len(4096)
-            .map(|i| {
-                let [a, b, c] = corners(i).map(Vec3A::from);
-                PrimRef {
-                    bounds: Box3 {
-                        min: a.min(b).min(c),
-                        max: a.max(b).max(c),
-                    },
-                    index: i as u32,
-                }
-            })
+            .map(|i| PrimRef::triangle(i as u32, corners(i)))
             .collect();
         let tree = build(prims, opts.params);
         let Some(root) = tree.root.as_ref() else {
@@ -248,9 +243,14 @@ impl Accel {
         })
     }
 
-    /// The eight-wide BVH the queries traverse (for diagnostics and work counts).
-    pub fn wide(&self) -> &Bvh8 {
-        &self.wide
+    /// The work of tracing `rays` (closest hit) through the eight-wide BVH, summed: node
+    /// and packet tests and the children entered (for profiling).
+    pub fn traversal_work(&self, rays: &[Ray32]) -> TraversalWork {
+        let mut w = TraversalWork::default();
+        for r in rays {
+            self.wide.count_work(r, &mut w);
+        }
+        w
     }
 
     /// Statistics, when built with [`BuildOptions::stats`].
@@ -280,7 +280,7 @@ impl Accel {
 
     /// True when queries use the AVX2 node tests on this CPU (else the scalar fallback).
     pub fn uses_avx2() -> bool {
-        super::simd::has_avx2()
+        simd::has_avx2()
     }
 
     /// Closest hit through the binary BVH (`None` unless built with `keep_binary`).
@@ -311,7 +311,7 @@ impl Accel {
     /// True when the rays of a group are coherent: every sampled direction (every 8th ray
     /// and the last) within about 8° of the first one (`d·d₀ ≥ 0.99·|d|·|d₀|`). Such groups (camera rays, shadow rays of
     /// neighbouring pixels toward one light) mostly revisit cached nodes and are traced one
-    /// ray at a time; the others are traced [`super::bvh8::IN_FLIGHT`] rays interleaved, so
+    /// ray at a time; the others are traced several rays interleaved, so
     /// their cache misses overlap (Embree leaves this choice to the caller through its
     /// coherent/incoherent query flags; here it is made from the rays). Both ways give
     /// identical results; only the speed differs.
@@ -431,10 +431,7 @@ impl Accel {
     }
 }
 
-/// A rayon pool of `threads` threads.
-pub fn pool(threads: usize) -> Result<rayon::ThreadPool, AccelError> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| AccelError::ThreadPool(e.to_string()))
+/// [`thread_pool`] with its error as an [`AccelError`].
+fn pool(threads: usize) -> Result<rayon::ThreadPool, AccelError> {
+    thread_pool(threads).map_err(AccelError::ThreadPool)
 }

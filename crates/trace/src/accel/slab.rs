@@ -24,7 +24,8 @@
 //! direction), so no distance is NaN (`0·∞` cannot arise) and the SIMD `min`/`max`, which
 //! are not symmetric in NaN, see none; the near/far plane indices follow the clamped sign.
 
-use super::Ray32;
+use super::ray32::Ray32;
+use crate::robust::next_f32_down;
 
 /// `1 + 2·γ(3)` for f32 (Ize 2013; pbrt-v4 `Bounds3::IntersectP`).
 pub const SLAB_SCALE: f32 = 1.0 + 2.0 * GAMMA3;
@@ -40,30 +41,19 @@ const PAD: f32 = 1.0 / (1u128 << 100) as f32;
 pub fn outward(min: [f32; 3], max: [f32; 3]) -> ([f32; 3], [f32; 3]) {
     let lo = |x: f32| {
         if x.is_finite() {
-            next_down(x).min(x - PAD)
+            next_f32_down(x).min(x - PAD)
         } else {
             x
         }
     };
     let hi = |x: f32| {
         if x.is_finite() {
-            -next_down(-x).min(-x - PAD)
+            -next_f32_down(-x).min(-x - PAD)
         } else {
             x
         }
     };
     (min.map(lo), max.map(hi))
-}
-
-/// The largest f32 below the finite `x` (through the bit pattern).
-fn next_down(x: f32) -> f32 {
-    if x == 0.0 {
-        -f32::from_bits(1)
-    } else if x > 0.0 {
-        f32::from_bits(x.to_bits() - 1)
-    } else {
-        f32::from_bits(x.to_bits() + 1)
-    }
 }
 
 /// Per-ray traversal constants.
@@ -136,10 +126,39 @@ fn inv_clamped(d: f32) -> f32 {
     }
 }
 
+/// Direction components for tests of the inverse-direction clamp: zeros of both signs,
+/// subnormals, the extremes, and seeded random finite bit patterns.
+#[cfg(test)]
+pub(crate) fn direction_components() -> Vec<f32> {
+    use rand::{Rng, SeedableRng};
+    let special = [
+        0.0f32,
+        -0.0,
+        f32::MIN_POSITIVE,
+        -f32::MIN_POSITIVE,
+        1e-45,
+        -1e-45,
+        1e-39,
+        2.9e-39,
+        -2.9e-39,
+        1.0,
+        -3.5,
+        f32::MAX,
+        -f32::MAX,
+    ];
+    let mut r = rand_pcg::Pcg64::seed_from_u64(11);
+    let mut values: Vec<f32> = special.to_vec();
+    values.extend(
+        (0..3000)
+            .map(|_| f32::from_bits(r.gen::<u32>()))
+            .filter(|x| x.is_finite()),
+    );
+    values
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::accel::triangle::RayPre;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
@@ -173,36 +192,12 @@ mod tests {
 
     #[test]
     fn packed_inverse_direction_equals_the_scalar_clamp() {
-        let special = [
-            0.0f32,
-            -0.0,
-            f32::MIN_POSITIVE,
-            -f32::MIN_POSITIVE,
-            1e-45,
-            -1e-45,
-            1e-39,
-            2.9e-39,
-            -2.9e-39,
-            1.0,
-            -3.5,
-            f32::MAX,
-            -f32::MAX,
-        ];
-        let mut r = Pcg64::seed_from_u64(11);
-        let mut values: Vec<f32> = special.to_vec();
-        values.extend(
-            (0..3000)
-                .map(|_| f32::from_bits(r.gen::<u32>()))
-                .filter(|x| x.is_finite()),
-        );
+        let values = direction_components();
         for w in values.windows(3) {
             let ray = Ray32::new([0.0; 3], [w[0], w[1], w[2]]);
             match TravRay::new(&ray) {
                 None => assert!(w.iter().all(|&x| x == 0.0)),
                 Some(t) => {
-                    // The triangle setup's own inverse direction is the same clamp.
-                    let pre = RayPre::new([0.0; 3], [w[0], w[1], w[2]]);
-                    assert_eq!(pre.idir.map(f32::to_bits), t.idir.map(f32::to_bits));
                     for a in 0..3 {
                         assert_eq!(t.idir[a].to_bits(), inv_clamped(w[a]).to_bits(), "{w:?}");
                         let near = if t.idir[a] < 0.0 { a + 3 } else { a };

@@ -32,7 +32,7 @@ pub struct RayPre {
     /// Shear `(dir[kx]/dir[kz], dir[ky]/dir[kz], 1/dir[kz])`.
     pub s: [f32; 3],
     /// `1/dir`, clamped to ±`f32::MAX` exactly as the BVH's slab test clamps it
-    /// ([`super::slab::TravRay`]), for [`RayPre::box_entry`].
+    /// (`TravRay`), for [`RayPre::box_entry`].
     pub idir: [f32; 3],
 }
 
@@ -361,5 +361,31 @@ impl Tri8 {
             }
         }
         (mask, ts, us, vs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RayPre;
+    use crate::accel::ray32::Ray32;
+    use crate::accel::slab::{direction_components, TravRay};
+
+    #[test]
+    fn inverse_direction_is_the_slab_tests_clamp() {
+        let values = direction_components();
+        let mut checked = 0;
+        for d in values.windows(3).map(|w| [w[0], w[1], w[2]]) {
+            // (Only all-zero directions have no traversal constants.)
+            if let Some(t) = TravRay::new(&Ray32::new([0.0; 3], d)) {
+                let pre = RayPre::new([0.0; 3], d);
+                assert_eq!(
+                    pre.idir.map(f32::to_bits),
+                    t.idir.map(f32::to_bits),
+                    "{d:?}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 2000);
     }
 }

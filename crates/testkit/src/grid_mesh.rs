@@ -1,8 +1,8 @@
-// Shared decoding of fuzz bytes into a grid mesh and rays: the `accel_brute_force` target's
-// input format. The trace crate's `bvh_brute_force` test includes this file to replay saved
-// inputs and to build seeded meshes of the same kind, so the two cannot drift apart.
+//! Decoding of fuzz bytes into a grid mesh and rays: the `accel_brute_force` target's input
+//! format. The trace crate's `bvh_brute_force` test uses it to replay saved inputs and to
+//! build seeded meshes of the same kind.
 
-use scanray_trace::accel::Ray32;
+use scanray_trace::Ray32;
 
 /// One of 16 grid values per axis, scaled so that some products are inexact.
 pub fn coord(b: u8) -> f32 {

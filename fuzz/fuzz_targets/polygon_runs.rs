@@ -6,8 +6,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use scanray_raster::polygon::ScanlineFiller;
-use scanray_raster::{polygon_spans, Span};
+use scanray_raster::{polygon_spans, ScanlineFiller, Span};
 
 #[path = "fill_input.rs"]
 mod fill_input;

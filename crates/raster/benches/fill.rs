@@ -11,8 +11,9 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_raster::path::Path;
-use scanray_raster::{Antialias, BlendSpace, Canvas, FillRule, PolygonPainter, Rgba8, Stroke};
+use scanray_raster::{
+    Antialias, BlendSpace, Canvas, FillRule, Path, PolygonPainter, Rgba8, Stroke,
+};
 use std::hint::black_box;
 
 const W: u32 = 512;

@@ -1,4 +1,6 @@
-//! The RGBA8 canvas: the only code in scanray that writes pixel memory.
+//! The RGBA8 canvas: pixel storage, the blending primitives, and PNG/PPM encoding; the only
+//! code in scanray that writes pixel memory (the painter, the downsampler and the outline
+//! drawers write through it).
 //!
 //! Colours come in *straight* (non-premultiplied) and are stored *premultiplied*, so that
 //! source-over is one multiply-add per channel (Porter & Duff 1984):
@@ -12,19 +14,14 @@
 //! Coverage blending ([`Canvas::fill_coverage`]) scales the source alpha by the coverage and
 //! composites either directly on the stored sRGB bytes ([`BlendSpace::Srgb`], what browsers
 //! and tiny-skia do) or in linear light ([`BlendSpace::Linear`]): both colours are decoded
-//! with the IEC 61966-2-1 sRGB transfer curve, blended, and re-encoded, through lookup
-//! tables. Linear blending keeps a half-covered white-on-black edge at half the *light*
-//! (sRGB 188) instead of half the code value (128).
-//!
-//! Supersampling by downsampling ([`Canvas::downsample`], [`render_downsampled`]): draw at
-//! k× resolution, then reduce with a box filter (the mean of each k×k block) or a tent
-//! filter (separable, radius k high-resolution pixels), in premultiplied space.
+//! with the IEC 61966-2-1 sRGB transfer curve, blended, and re-encoded, through the tables
+//! of [`crate::color`]. Linear blending keeps a half-covered white-on-black edge at half
+//! the *light* (sRGB 188) instead of half the code value (128).
 
-use crate::polygon::active_edges::RunSink;
-use crate::polygon::{Antialias, CoverageRasterizer, CoverageRun, FillRule, ScanlineFiller};
-use crate::{Point, RasterError, Rect, Span};
+use crate::color::{decode_srgb8, encode_srgb8, mul_div255, premultiply, unpremultiply, Rgba8};
+use crate::geom::{Point, Rect, MAX_PIXELS};
+use crate::{RasterError, Span};
 use std::io::Write;
-use std::sync::OnceLock;
 
 /// Where coverage blending happens.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -34,116 +31,6 @@ pub enum BlendSpace {
     Srgb,
     /// In linear light: decode with the sRGB curve, blend, encode.
     Linear,
-}
-
-/// The downsampling filter of [`Canvas::downsample`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum DownsampleFilter {
-    /// The mean of each k×k block.
-    #[default]
-    Box,
-    /// A separable tent (triangle) of radius k high-resolution pixels around each output
-    /// pixel's centre, renormalised at the borders.
-    Tent,
-}
-
-/// The IEC 61966-2-1 sRGB decoding curve (code value in \[0,1\] → linear light).
-pub fn srgb_to_linear(c: f64) -> f64 {
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
-/// The IEC 61966-2-1 sRGB encoding curve (linear light in \[0,1\] → code value).
-pub fn linear_to_srgb(l: f64) -> f64 {
-    if l <= 0.0031308 {
-        l * 12.92
-    } else {
-        1.055 * l.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-const ENC_STEPS: usize = 4096;
-
-struct SrgbTables {
-    /// Linear light of each 8-bit code value.
-    decode: [f32; 256],
-    /// Encoded value ×255 at linear `i / ENC_STEPS`, for linear interpolation.
-    encode: Vec<f32>,
-}
-
-fn tables() -> &'static SrgbTables {
-    static T: OnceLock<SrgbTables> = OnceLock::new();
-    T.get_or_init(|| {
-        let mut decode = [0f32; 256];
-        for (i, d) in decode.iter_mut().enumerate() {
-            *d = srgb_to_linear(i as f64 / 255.0) as f32;
-        }
-        let encode = (0..=ENC_STEPS)
-            .map(|i| (linear_to_srgb(i as f64 / ENC_STEPS as f64) * 255.0) as f32)
-            .collect();
-        SrgbTables { decode, encode }
-    })
-}
-
-/// Linear light of an 8-bit sRGB code value, by table.
-#[inline]
-pub fn decode_srgb8(c: u8) -> f32 {
-    tables().decode[c as usize]
-}
-
-/// The 8-bit sRGB code value of linear light `l` (clamped to \[0,1\]), by an interpolated
-/// table, rounded to nearest.
-#[inline]
-pub fn encode_srgb8(l: f32) -> u8 {
-    let t = tables();
-    let x = l.clamp(0.0, 1.0) * ENC_STEPS as f32;
-    let i = (x as usize).min(ENC_STEPS - 1);
-    let f = x - i as f32;
-    let v = t.encode[i] + (t.encode[i + 1] - t.encode[i]) * f;
-    (v + 0.5) as u8
-}
-
-/// The largest canvas, in pixels (2^28): 1 GiB of RGBA8.
-pub const MAX_PIXELS: u64 = 1 << 28;
-
-/// A straight (non-premultiplied) 8-bit sRGB colour with alpha.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub struct Rgba8 {
-    /// Red.
-    pub r: u8,
-    /// Green.
-    pub g: u8,
-    /// Blue.
-    pub b: u8,
-    /// Alpha (255 = opaque).
-    pub a: u8,
-}
-
-impl Rgba8 {
-    /// Makes a colour.
-    pub const fn new(r: u8, g: u8, b: u8, a: u8) -> Self {
-        Self { r, g, b, a }
-    }
-    /// An opaque colour.
-    pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
-        Self { r, g, b, a: 255 }
-    }
-    /// Opaque black.
-    pub const BLACK: Rgba8 = Rgba8::rgb(0, 0, 0);
-    /// Opaque white.
-    pub const WHITE: Rgba8 = Rgba8::rgb(255, 255, 255);
-    /// Fully transparent.
-    pub const TRANSPARENT: Rgba8 = Rgba8::new(0, 0, 0, 0);
-}
-
-/// `round(a·b / 255)` for bytes, exact for all inputs (Blinn's trick).
-#[inline]
-pub const fn mul_div255(a: u8, b: u8) -> u8 {
-    let t = a as u32 * b as u32 + 128;
-    ((t + (t >> 8)) >> 8) as u8
 }
 
 /// An RGBA8 canvas with premultiplied storage, row-major from the top-left pixel.
@@ -410,94 +297,6 @@ impl Canvas {
         Ok(())
     }
 
-    /// Fills a polygon (see [`crate::polygon`]) with `color`, clipped to the canvas.
-    /// For repeated fills, [`PolygonPainter`] reuses its buffers.
-    pub fn fill_polygon(
-        &mut self,
-        contours: &[Vec<[f64; 2]>],
-        rule: FillRule,
-        color: Rgba8,
-        aa: Antialias,
-        space: BlendSpace,
-    ) -> Result<(), RasterError> {
-        PolygonPainter::new().fill(self, contours, rule, color, aa, space)
-    }
-
-    /// Reduces the canvas by an integer factor `k` (both sides must be multiples of k),
-    /// averaging premultiplied values with `filter`: the "render at k× and downsample"
-    /// antialiasing.
-    pub fn downsample(&self, k: u32, filter: DownsampleFilter) -> Result<Canvas, RasterError> {
-        if k == 0 || self.width / k * k != self.width || self.height / k * k != self.height {
-            return Err(RasterError::OutOfRange(format!(
-                "downsampling factor {k} does not divide {}x{}",
-                self.width, self.height
-            )));
-        }
-        let (ow, oh) = (self.width / k, self.height / k);
-        let mut out = Canvas::new(ow, oh)?;
-        match filter {
-            DownsampleFilter::Box => {
-                let n = k * k;
-                let w = self.width as usize;
-                let mut acc = vec![0u32; ow as usize * 4];
-                for oy in 0..oh as usize {
-                    acc.iter_mut().for_each(|a| *a = 0);
-                    for sy in oy * k as usize..(oy + 1) * k as usize {
-                        let row = &self.data[sy * w * 4..(sy + 1) * w * 4];
-                        for (sx, px) in row.chunks_exact(4).enumerate() {
-                            let o = sx / k as usize * 4;
-                            for c in 0..4 {
-                                acc[o + c] += px[c] as u32;
-                            }
-                        }
-                    }
-                    let dst = &mut out.data[oy * ow as usize * 4..(oy + 1) * ow as usize * 4];
-                    for (d, a) in dst.iter_mut().zip(&acc) {
-                        *d = ((a + n / 2) / n) as u8;
-                    }
-                }
-            }
-            DownsampleFilter::Tent => {
-                let wx = tent_weights(self.width, k);
-                let wy = tent_weights(self.height, k);
-                // Horizontal pass into f32, then vertical.
-                let (w, h) = (self.width as usize, self.height as usize);
-                let mut tmp = vec![0f32; ow as usize * h * 4];
-                for y in 0..h {
-                    for (ox, taps) in wx.iter().enumerate() {
-                        let mut a = [0f32; 4];
-                        for &(sx, wt) in taps {
-                            let i = (y * w + sx) * 4;
-                            for (ac, &d) in a.iter_mut().zip(&self.data[i..i + 4]) {
-                                *ac += wt * d as f32;
-                            }
-                        }
-                        tmp[(y * ow as usize + ox) * 4..][..4].copy_from_slice(&a);
-                    }
-                }
-                for (oy, taps) in wy.iter().enumerate() {
-                    for ox in 0..ow as usize {
-                        let mut a = [0f32; 4];
-                        for &(sy, wt) in taps {
-                            let i = (sy * ow as usize + ox) * 4;
-                            for (ac, &t) in a.iter_mut().zip(&tmp[i..i + 4]) {
-                                *ac += wt * t;
-                            }
-                        }
-                        let o = (oy * ow as usize + ox) * 4;
-                        let al = (a[3] + 0.5).clamp(0.0, 255.0) as u8;
-                        out.data[o + 3] = al;
-                        for (d, &ac) in out.data[o..o + 3].iter_mut().zip(&a[..3]) {
-                            // Keep the premultiplied invariant channel <= alpha.
-                            *d = ((ac + 0.5).clamp(0.0, 255.0) as u8).min(al);
-                        }
-                    }
-                }
-            }
-        }
-        Ok(out)
-    }
-
     /// PNG bytes (8-bit straight RGBA).
     pub fn encode_png(&self) -> Result<Vec<u8>, RasterError> {
         let mut out = Vec::new();
@@ -533,205 +332,6 @@ impl Canvas {
     }
 }
 
-/// "Render at k× and downsample": makes a `width·k × height·k` canvas filled with
-/// `background`, lets `draw` paint it (in coordinates scaled by k), and reduces it with
-/// `filter`.
-pub fn render_downsampled(
-    width: u32,
-    height: u32,
-    k: u32,
-    filter: DownsampleFilter,
-    background: Rgba8,
-    draw: impl FnOnce(&mut Canvas),
-) -> Result<Canvas, RasterError> {
-    let kw = width.checked_mul(k);
-    let kh = height.checked_mul(k);
-    let (Some(kw), Some(kh)) = (kw, kh) else {
-        return Err(RasterError::CanvasTooLarge { width, height });
-    };
-    let mut big = Canvas::filled(kw, kh, background)?;
-    draw(&mut big);
-    big.downsample(k, filter)
-}
-
-/// Per output pixel, the (source index, weight) taps of a tent of radius k around the
-/// output pixel's centre `k·o + (k−1)/2`, normalised to sum 1.
-fn tent_weights(src_len: u32, k: u32) -> Vec<Vec<(usize, f32)>> {
-    let kf = k as f64;
-    (0..src_len / k)
-        .map(|o| {
-            let c = kf * o as f64 + (kf - 1.0) / 2.0;
-            let lo = (c - kf).ceil().max(0.0) as i64;
-            let hi = ((c + kf).floor() as i64).min(src_len as i64 - 1);
-            let mut taps: Vec<(usize, f32)> = (lo..=hi)
-                .filter_map(|i| {
-                    let w = kf - (i as f64 - c).abs();
-                    (w > 0.0).then_some((i as usize, w as f32))
-                })
-                .collect();
-            let s: f32 = taps.iter().map(|t| t.1).sum();
-            for t in &mut taps {
-                t.1 /= s;
-            }
-            taps
-        })
-        .collect()
-}
-
-/// A reusable polygon painter: the scan-line filler, the coverage rasterizer and their
-/// buffers, kept between fills so that repeated fills allocate nothing once warm.
-#[derive(Debug, Default, Clone)]
-pub struct PolygonPainter {
-    spans: ScanlineFiller,
-    coverage: CoverageRasterizer,
-    supersample: Vec<f32>,
-    /// Premultiplied opaque colour repeated along a row (the aliased fill copies long spans
-    /// from it), and the colour it holds.
-    color_row: Vec<u8>,
-    color_row_px: [u8; 4],
-}
-
-impl PolygonPainter {
-    /// A painter with empty buffers.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Fills a polygon onto `canvas` (clipped to it) with `color`: aliased spans, n×n
-    /// supersampling, or exact area coverage, blended in `space`.
-    pub fn fill(
-        &mut self,
-        canvas: &mut Canvas,
-        contours: &[Vec<[f64; 2]>],
-        rule: FillRule,
-        color: Rgba8,
-        aa: Antialias,
-        space: BlendSpace,
-    ) -> Result<(), RasterError> {
-        let clip = canvas.bounds();
-        self.fill_in(canvas, clip, contours, rule, color, aa, space)
-    }
-
-    /// [`PolygonPainter::fill`] restricted to `clip` (intersected with the canvas): pixels
-    /// outside it are left alone. With a tight clip (the polygon's bounding box) this keeps
-    /// supersampling's mask small.
-    #[allow(clippy::too_many_arguments)]
-    pub fn fill_in(
-        &mut self,
-        canvas: &mut Canvas,
-        clip: Rect,
-        contours: &[Vec<[f64; 2]>],
-        rule: FillRule,
-        color: Rgba8,
-        aa: Antialias,
-        space: BlendSpace,
-    ) -> Result<(), RasterError> {
-        let clip = clip.intersect(&canvas.bounds());
-        match aa {
-            Antialias::None => {
-                // Spans lie inside `clip`, which lies inside the canvas: store straight into
-                // the rows, with the premultiplied colour formed once per fill, not per span.
-                let src = premultiply(color);
-                let stride = canvas.width as usize * 4;
-                let data = &mut canvas.data;
-                if src[3] == 255 {
-                    // The colour row for long spans, kept between fills of the same colour.
-                    let need = (clip.width().max(0) as usize) * 4;
-                    if self.color_row_px != src || self.color_row.len() < need {
-                        self.color_row.clear();
-                        self.color_row.resize(need, 0);
-                        fill_opaque(&mut self.color_row, src);
-                        self.color_row_px = src;
-                    }
-                    // Opaque stores are idempotent, so the runs need not be merged where
-                    // they touch: they come straight from the sweep's sorted crossings.
-                    let store = OpaqueRunStore {
-                        data,
-                        stride,
-                        color_row: &self.color_row,
-                        src,
-                    };
-                    self.spans.for_each_run(contours, rule, clip, store)
-                } else {
-                    self.spans.for_each_span(contours, rule, clip, |s| {
-                        let row = s.y as usize * stride;
-                        blend_run(
-                            &mut data[row + s.x0 as usize * 4..row + s.x1 as usize * 4],
-                            src,
-                            255,
-                        )
-                    })
-                }
-            }
-            Antialias::Exact => self
-                .coverage
-                .for_each_run(contours, rule, clip, |run| match run {
-                    CoverageRun::Cells { y, x, cov } => {
-                        canvas.fill_coverage_row(y, x, cov, color, space)
-                    }
-                    CoverageRun::Span { y, x0, x1, cov } => {
-                        canvas.fill_coverage_span(y, x0, x1, cov, color, space)
-                    }
-                }),
-            Antialias::Supersample(n) => {
-                self.supersample = crate::polygon::polygon_supersample(contours, rule, clip, n)?;
-                canvas.fill_coverage(clip, &self.supersample, color, space)
-            }
-        }
-    }
-}
-
-/// The aliased painter's opaque store of a run: [`fill_opaque`], or for long runs a copy
-/// from the colour row. Its `run` is inlined into the sweep's run loop.
-struct OpaqueRunStore<'a> {
-    data: &'a mut [u8],
-    stride: usize,
-    color_row: &'a [u8],
-    src: [u8; 4],
-}
-
-impl RunSink for OpaqueRunStore<'_> {
-    #[inline(always)]
-    fn run(&mut self, y: i32, x0: i32, x1: i32) {
-        let row = y as usize * self.stride;
-        let span = &mut self.data[row + x0 as usize * 4..row + x1 as usize * 4];
-        if span.len() >= ROW_COPY_MIN_PX * 4 {
-            span.copy_from_slice(&self.color_row[..span.len()]);
-        } else {
-            fill_opaque(span, self.src);
-        }
-    }
-}
-
-/// Straight → premultiplied, rounded to nearest.
-#[inline]
-pub const fn premultiply(c: Rgba8) -> [u8; 4] {
-    [
-        mul_div255(c.r, c.a),
-        mul_div255(c.g, c.a),
-        mul_div255(c.b, c.a),
-        c.a,
-    ]
-}
-
-/// Premultiplied → straight, rounded to nearest; alpha 0 gives transparent black.
-#[inline]
-pub fn unpremultiply(p: [u8; 4]) -> Rgba8 {
-    let a = p[3] as u32;
-    if a == 0 {
-        return Rgba8::TRANSPARENT;
-    }
-    let f = |c: u8| -> u8 {
-        let v = (c as u32 * 255 + a / 2) / a;
-        if v > 255 {
-            255
-        } else {
-            v as u8
-        }
-    };
-    Rgba8::new(f(p[0]), f(p[1]), f(p[2]), p[3])
-}
-
 /// Stores `src` into every pixel of `span` (a whole number of pixels) with stores of the
 /// colour repeated, by size class, each class a fixed set of stores from the start and the
 /// same set ending at the last pixel: 1–3 pixels take three 4-byte stores (at 0, n/2 and
@@ -739,11 +339,10 @@ pub fn unpremultiply(p: [u8; 4]) -> Rgba8 {
 /// two 128-byte groups; longer spans a 64-byte loop and one group ending at the last pixel.
 /// Stores overlap where the classes do, which is harmless: every store starts on a pixel
 /// boundary of the span and writes the same colour. Per span this costs a few
-/// length-dependent branches and no loop below 64 pixels (an earlier 16-byte loop for spans
-/// over 16 pixels was runtime-unrolled by the compiler, ~45 instructions for a 22-pixel
-/// span).
+/// length-dependent branches and no loop below 64 pixels: the spans of a polygon fill are
+/// mostly short, and a loop over them costs more in set-up than in stores.
 #[inline]
-fn fill_opaque(span: &mut [u8], src: [u8; 4]) {
+pub(crate) fn fill_opaque(span: &mut [u8], src: [u8; 4]) {
     let len = span.len();
     debug_assert!(len & 3 == 0, "a whole number of pixels");
     if len >= 32 {
@@ -789,11 +388,6 @@ fn pattern<const N: usize>(src: [u8; 4]) -> [u8; N] {
     }
     p
 }
-
-/// Spans of at least this many pixels are copied from a pre-filled colour row
-/// (`copy_from_slice`, i.e. the C library's `memcpy`, which uses the widest stores the CPU
-/// has); shorter ones use [`fill_opaque`].
-const ROW_COPY_MIN_PX: usize = 64;
 
 /// [`blend_cov`] in sRGB: [`blend_px`] at the coverage rounded to 8 bits. Coverage that is
 /// NaN, not positive or rounds to 0 leaves the pixel (what `blend_px` at 0 gives), and
@@ -851,7 +445,7 @@ fn blend_cov(dst: &mut [u8], color: Rgba8, src: [u8; 4], cov: f32, space: BlendS
 /// Source-over of premultiplied `src` at 8-bit coverage `cov` onto every pixel of `px`:
 /// [`blend_px`] with the scaled source and its inverse alpha formed once.
 #[inline]
-fn blend_run(px: &mut [u8], src: [u8; 4], cov: u8) {
+pub(crate) fn blend_run(px: &mut [u8], src: [u8; 4], cov: u8) {
     let s = [
         mul_div255(src[0], cov),
         mul_div255(src[1], cov),
@@ -888,16 +482,6 @@ fn blend_px(dst: &mut [u8], src: [u8; 4], cov: u8) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn mul_div255_is_exact_rounding() {
-        for a in 0..=255u32 {
-            for b in 0..=255u32 {
-                let exact = ((a * b) as f64 / 255.0).round() as u32;
-                assert_eq!(mul_div255(a as u8, b as u8) as u32, exact, "{a}*{b}");
-            }
-        }
-    }
 
     #[test]
     fn sizes_are_checked() {
@@ -937,65 +521,6 @@ mod tests {
                         [0xA5; 4]
                     };
                     assert_eq!(px, want, "len {len} off {off} pixel {i}");
-                }
-            }
-        }
-    }
-
-    /// The aliased painter (span stores straight into the rows, long spans copied from the
-    /// colour row) gives the same canvas as [`Canvas::fill_spans`] of the polygon's spans,
-    /// for opaque and translucent colours, over fills of changing colour and clip.
-    #[test]
-    fn aliased_painter_matches_span_fill() {
-        use crate::polygon::polygon_spans;
-        let mut painter = PolygonPainter::new();
-        let mut a = Canvas::filled(300, 90, Rgba8::rgb(9, 8, 7)).unwrap();
-        let mut b = a.clone();
-        let shapes: [Vec<[f64; 2]>; 3] = [
-            vec![[-3.3, 2.2], [280.5, 10.0], [250.0, 70.7], [10.0, 85.0]],
-            vec![[150.0, -20.0], [310.0, 45.0], [150.0, 100.0], [-10.0, 45.0]],
-            vec![
-                [20.0, 5.0],
-                [30.0, 80.0],
-                [40.0, 5.0],
-                [200.0, 60.0],
-                [5.0, 40.0],
-            ],
-        ];
-        let colors = [
-            Rgba8::rgb(200, 10, 10),
-            Rgba8::new(10, 200, 10, 128),
-            Rgba8::rgb(10, 10, 200),
-        ];
-        let clips = [
-            a.bounds(),
-            Rect::new(7, 3, 290, 80),
-            Rect::new(100, 0, 180, 90),
-        ];
-        for (k, shape) in shapes.iter().enumerate() {
-            for (j, &clip) in clips.iter().enumerate() {
-                let color = colors[(k + j) % 3];
-                let contours = vec![shape.clone()];
-                for rule in [FillRule::NonZero, FillRule::EvenOdd] {
-                    painter
-                        .fill_in(
-                            &mut a,
-                            clip,
-                            &contours,
-                            rule,
-                            color,
-                            Antialias::None,
-                            BlendSpace::Srgb,
-                        )
-                        .unwrap();
-                    let spans = polygon_spans(&contours, rule, clip).unwrap();
-                    assert!(
-                        spans.iter().any(|s| s.x1 - s.x0 >= ROW_COPY_MIN_PX as i32),
-                        "the test shape must have long spans"
-                    );
-                    b.fill_spans(&spans, color);
-                    // Not assert_eq!: a mismatch would print both canvases.
-                    assert!(a == b, "shape {k} clip {j} {rule:?}");
                 }
             }
         }

@@ -6,7 +6,7 @@
 //! premultiplied colour straight into the pixel rows (identical to source-over at full
 //! coverage); other colours go through [`Canvas::plot`].
 
-use crate::canvas::premultiply;
+use crate::color::premultiply;
 use crate::{
     circle_points_clipped, disk_spans_clipped, ellipse_points, line_points_clipped, Canvas, Point,
     RasterError, Rgba8,

@@ -10,7 +10,7 @@ pub enum RasterError {
     NonFinite(&'static str),
     /// A canvas of zero width or height.
     EmptyCanvas,
-    /// A canvas larger than [`crate::canvas::MAX_PIXELS`] pixels.
+    /// A canvas larger than [`crate::MAX_PIXELS`] pixels.
     CanvasTooLarge {
         /// Requested width.
         width: u32,
@@ -31,7 +31,7 @@ impl fmt::Display for RasterError {
             RasterError::CanvasTooLarge { width, height } => write!(
                 f,
                 "canvas {width}x{height} exceeds the limit of {} pixels",
-                crate::canvas::MAX_PIXELS
+                crate::MAX_PIXELS
             ),
             RasterError::OutOfRange(msg) => write!(f, "{msg}"),
             RasterError::Io(msg) => write!(f, "{msg}"),

@@ -1,7 +1,11 @@
-//! Integer pixel geometry: [`Point`] (a pixel centre) and [`Rect`] (a half-open pixel box).
+//! Integer pixel geometry: [`Point`] (a pixel centre), [`Rect`] (a half-open pixel box), and
+//! [`MAX_PIXELS`], the largest pixel area that a canvas or a coverage mask may have.
 //!
 //! Invariant: a [`Rect`] contains (x,y) iff `x0 <= x < x1 && y0 <= y < y1`; an empty rect
 //! (`x0 >= x1` or `y0 >= y1`) contains nothing.
+
+/// The largest canvas or coverage mask, in pixels (2^28): 1 GiB of RGBA8.
+pub const MAX_PIXELS: u64 = 1 << 28;
 
 /// A pixel centre. x grows right, y grows down; (0,0) is the top-left pixel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]

@@ -1,10 +1,9 @@
 //! Canvas coverage blending (sRGB and linear light), polygon painting and "render at k×
 //! and downsample", against closed forms.
 
-use scanray_raster::canvas::{decode_srgb8, encode_srgb8, linear_to_srgb, srgb_to_linear};
 use scanray_raster::{
-    polygon_supersample, render_downsampled, Antialias, BlendSpace, Canvas, DownsampleFilter,
-    FillRule, Point, Rect, Rgba8,
+    decode_srgb8, encode_srgb8, linear_to_srgb, polygon_supersample, render_downsampled,
+    srgb_to_linear, Antialias, BlendSpace, Canvas, DownsampleFilter, FillRule, Point, Rect, Rgba8,
 };
 
 #[test]

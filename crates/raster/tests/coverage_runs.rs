@@ -10,9 +10,9 @@ mod fill_oracle;
 use fill_oracle::slab_coverage;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_raster::polygon::CoverageRasterizer;
 use scanray_raster::{
-    Antialias, BlendSpace, Canvas, CoverageRun, FillRule, PolygonPainter, Rect, Rgba8,
+    Antialias, BlendSpace, Canvas, CoverageRasterizer, CoverageRun, FillRule, PolygonPainter, Rect,
+    Rgba8,
 };
 
 const TOL: f64 = 1.0 / 1024.0;

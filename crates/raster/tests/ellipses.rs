@@ -153,7 +153,7 @@ fn equal_axes_are_close_to_the_circle() {
 fn out_of_range_semi_axes_are_errors_and_the_largest_valid_do_not_overflow() {
     assert!(ellipse_points((0, 0), u32::MAX, 3).is_err());
     assert!(ellipse_points((0, 0), 3, 1 << 31).is_err());
-    let m = scanray_raster::ellipse::MAX_SEMI_AXIS;
+    let m = scanray_raster::MAX_SEMI_AXIS;
     let pts: Vec<Point> = ellipse_points((0, 0), m, m).unwrap().take(5000).collect();
     assert_eq!(pts[0], Point::new(0, m as i32));
     // Offsets beyond i32 are skipped, never wrapped.

@@ -11,8 +11,7 @@ mod fill_oracle;
 use fill_oracle::{assert_mask_matches_oracle, assert_spans_match_oracle};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_raster::polygon::ScanlineFiller;
-use scanray_raster::{polygon_spans, FillRule, Rect};
+use scanray_raster::{polygon_spans, FillRule, Rect, ScanlineFiller};
 
 const RULES: [FillRule; 2] = [FillRule::NonZero, FillRule::EvenOdd];
 

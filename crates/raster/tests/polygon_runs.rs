@@ -11,8 +11,7 @@ mod fill_oracle;
 use fill_oracle::{assert_mask_matches_oracle, cutting_clips, random_contours, tie_coord};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_raster::polygon::ScanlineFiller;
-use scanray_raster::{polygon_spans, FillRule, Rect, Span};
+use scanray_raster::{polygon_spans, FillRule, Rect, ScanlineFiller, Span};
 
 /// Checks the run stream of `contours` against the oracle and against `polygon_spans`.
 #[track_caller]

@@ -4,9 +4,9 @@
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_raster::path::Polyline;
 use scanray_raster::{
-    polygon_coverage, polygon_spans, Dash, FillRule, LineCap, LineJoin, Path, Rect, Stroke,
+    polygon_coverage, polygon_spans, Dash, FillRule, LineCap, LineJoin, Path, Polyline, Rect,
+    Stroke,
 };
 use std::f64::consts::PI;
 

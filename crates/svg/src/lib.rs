@@ -7,20 +7,21 @@
 //! 2. usvg resolves CSS, `use`, units and percentages, shapes (rect, circle, ellipse, line,
 //!    polyline, polygon become paths; arcs become cubics), inherited styles, and the `viewBox`
 //!    (into the root group's transform).
-//! 3. We walk the usvg tree ([`render`]): groups compose their transforms; a group with
+//! 3. We walk the usvg tree ([`render_tree`]): groups compose their transforms; a group with
 //!    opacity < 1 is rendered into a temporary layer which is then composited with that
-//!    opacity, in the chosen blend space, over the box its children drew on (SVG's group
+//!    opacity, in the chosen blend space, over the box its children drew on (the union of
+//!    their fills' [`scanray_raster::fill_bounds`]), by [`Canvas::composite`]. SVG's group
 //!    opacity is not the same as multiplying each child's opacity: overlapping children must
-//!    not show through each other). Each path is filled and/or
-//!    stroked, in its `paint-order`.
+//!    not show through each other. Each path is filled and/or stroked, in its `paint-order`.
 //! 4. Fills: the path is mapped to device space and flattened within 0.1 px
-//!    ([`scanray_raster::path::flatten`]). Strokes are built in the path's *user* space (so that
-//!    a skewed or non-uniformly scaled stroke has SVG's shape: the pen is transformed too),
-//!    with the tolerance divided by the transform's largest stretch, and the outline is then
-//!    mapped to device space. Both are scan-converted with the chosen [`Antialias`] mode by
-//!    a reused [`scanray_raster::PolygonPainter`] (exact coverage streamed as runs, solid
-//!    interiors as span stores) and blended source-over in the chosen [`BlendSpace`] (sRGB
-//!    by default).
+//!    ([`scanray_raster::Path::fill_contours`]). Strokes are built in the path's *user*
+//!    space (so that a skewed or non-uniformly scaled stroke has SVG's shape: the pen is
+//!    transformed too), with the tolerance divided by the transform's largest stretch, and
+//!    the outline is then mapped to device space. Both are scan-converted with the chosen
+//!    [`Antialias`] mode by a reused [`scanray_raster::PolygonPainter`] (exact coverage
+//!    streamed as runs, solid interiors as span stores), clipped to their
+//!    [`scanray_raster::fill_bounds`], and blended source-over in the chosen [`BlendSpace`]
+//!    (sRGB by default).
 //!
 //! # The coordinate mapping
 //! SVG's pixel (0,0) covers the square \[0,1\]²; scanray's pixel (0,0) is centred on the
@@ -35,7 +36,7 @@
 //! prints and never panics on input: every failure is an [`SvgError`].
 #![forbid(unsafe_code)]
 
-pub mod render;
+mod render;
 
 use scanray_raster::{Antialias, BlendSpace, Canvas, RasterError};
 use std::fmt;
@@ -62,7 +63,7 @@ impl Default for SvgOptions {
         Self {
             aa: Antialias::Exact,
             width: None,
-            tolerance: scanray_raster::path::DEFAULT_TOLERANCE,
+            tolerance: scanray_raster::DEFAULT_TOLERANCE,
             blend: BlendSpace::Srgb,
         }
     }

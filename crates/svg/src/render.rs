@@ -5,9 +5,8 @@
 //! cannot be rendered adds a [`Warning`] and is skipped, it never aborts the render.
 
 use crate::{SvgError, SvgOptions, Warning};
-use scanray_raster::path::{Affine, Path};
-use scanray_raster::{Antialias, BlendSpace, Canvas, PolygonPainter};
-use scanray_raster::{Dash, FillRule, LineCap, LineJoin, Point, Rect, Rgba8, Stroke};
+use scanray_raster::{fill_bounds, Affine, Antialias, Canvas, Path, PolygonPainter};
+use scanray_raster::{Dash, FillRule, LineCap, LineJoin, Rect, Rgba8, Stroke};
 use usvg::tiny_skia_path::PathSegment;
 
 /// The deepest group nesting rendered with layers (each layer is a canvas-sized buffer, of
@@ -77,7 +76,11 @@ pub fn render_tree(
     let size = tree.size();
     let (sw, sh) = (size.width() as f64, size.height() as f64);
     let (width, height) = match opts.width {
-        Some(0) => return Err(SvgError::Options("--width must be at least 1".into())),
+        Some(0) => {
+            return Err(SvgError::Options(
+                "the output width must be at least 1".into(),
+            ))
+        }
         Some(w) => (w, (w as f64 * sh / sw).ceil().max(1.0)),
         None => (sw.ceil().max(1.0) as u32, sh.ceil().max(1.0)),
     };
@@ -163,7 +166,7 @@ fn group(
         let outer = std::mem::take(&mut ctx.dirty);
         children(g, &ts, &mut layer, ctx, depth + 1)?;
         let drawn = std::mem::replace(&mut ctx.dirty, outer);
-        composite(canvas, &layer, drawn, alpha, ctx.opts.blend);
+        canvas.composite(&layer, drawn, alpha, ctx.opts.blend);
         ctx.mark(drawn);
         Ok(())
     } else {
@@ -192,38 +195,6 @@ fn children(
         }
     }
     Ok(())
-}
-
-/// Source-over of a premultiplied layer with a group opacity, over the region `drawn` (every
-/// layer pixel outside it is transparent), in the render's blend space: on the sRGB bytes
-/// with an 8-bit coverage as before, or in linear light.
-fn composite(dst: &mut Canvas, layer: &Canvas, drawn: Rect, alpha: u8, space: BlendSpace) {
-    let drawn = drawn.intersect(&layer.bounds());
-    let stride = layer.width() as usize * 4;
-    let data = layer.data();
-    // The drawn region is the union of the painter's clips, which bound every store.
-    debug_assert!(data.chunks_exact(4).enumerate().all(|(i, px)| {
-        let (x, y) = ((i % (stride / 4)) as i32, (i / (stride / 4)) as i32);
-        px[3] == 0 || drawn.contains(Point::new(x, y))
-    }));
-    if drawn.is_empty() {
-        return;
-    }
-    for y in drawn.y0..drawn.y1 {
-        let row = y as usize * stride;
-        let pixels = &data[row + drawn.x0 as usize * 4..row + drawn.x1 as usize * 4];
-        for (x, px) in (drawn.x0..).zip(pixels.chunks_exact(4)) {
-            if px[3] == 0 {
-                continue;
-            }
-            let p = Point::new(x, y);
-            let c = scanray_raster::canvas::unpremultiply([px[0], px[1], px[2], px[3]]);
-            match space {
-                BlendSpace::Srgb => dst.blend_pixel(p, c, alpha),
-                BlendSpace::Linear => dst.blend_coverage(p, c, alpha as f32 / 255.0, space),
-            }
-        }
-    }
 }
 
 /// usvg's path data as a scanray [`Path`] (still in user space).
@@ -360,24 +331,9 @@ fn fill(
     if c.a == 0 || contours.is_empty() {
         return Ok(());
     }
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for q in contours.iter().flatten() {
-        if !(q[0].is_finite() && q[1].is_finite()) {
-            return Ok(()); // overflowed geometry paints nothing
-        }
-        x0 = x0.min(q[0]);
-        y0 = y0.min(q[1]);
-        x1 = x1.max(q[0]);
-        y1 = y1.max(q[1]);
-    }
-    // Pixel x is touched only if [x−½, x+½] meets [x0, x1].
-    let clamp = |v: f64| v.clamp(-1.0, i32::MAX as f64) as i32;
-    let bbox = Rect::new(
-        clamp((x0 - 0.5).floor()),
-        clamp((y0 - 0.5).floor()),
-        clamp((x1 + 0.5).ceil() + 1.0),
-        clamp((y1 + 0.5).ceil() + 1.0),
-    );
+    let Some(bbox) = fill_bounds(contours) else {
+        return Ok(()); // overflowed geometry paints nothing
+    };
     ctx.mark(bbox.intersect(&canvas.bounds()));
     // The painter streams exact coverage as runs (solid interiors as span fills) and
     // blends in the chosen space; the bounding box keeps supersampling's mask small.

@@ -1,5 +1,5 @@
 //! The SVG renderer on small hand-made documents: the coordinate mapping, group opacity
-//! layers, paint order, fill rules, `--width`, warnings for skipped features, and error
+//! layers, paint order, fill rules, the output width, warnings for skipped features, and error
 //! positions.
 
 use scanray_raster::{Antialias, BlendSpace, Canvas, Point, Rgba8};

@@ -16,7 +16,7 @@
 //! `1e−16·rx·ry` per pixel, so radii are limited to 1e6 px ([`RasterError::OutOfRange`]
 //! beyond), where the error is still below 1e−4. Tested against numerical integration.
 
-use crate::{canvas::MAX_PIXELS, BlendSpace, Canvas, RasterError, Rect, Rgba8};
+use crate::{geom::MAX_PIXELS, BlendSpace, Canvas, RasterError, Rect, Rgba8};
 
 const MAX_RADIUS: f64 = 1e6;
 

@@ -4,8 +4,8 @@
 //! Like the rest of the crate they emit coverage (a pixel and a value in [0, 1]); only the
 //! [`crate::Canvas`] methods defined here blend it.
 
-pub mod conic;
-pub mod wu;
+mod conic;
+mod wu;
 
 pub use conic::{disk_coverage, ellipse_coverage, ring_coverage};
 pub use wu::wu_line;

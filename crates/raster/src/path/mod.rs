@@ -28,10 +28,13 @@
 //! - Nothing here panics on NaN/inf: [`Path::flatten`] and the strokers return
 //!   [`RasterError::NonFinite`].
 
-pub mod dash;
-pub mod flatten;
-pub mod shapes;
-pub mod stroke;
+mod dash;
+mod flatten;
+mod shapes;
+mod stroke;
+
+pub use dash::Dash;
+pub use stroke::{LineCap, LineJoin, Stroke};
 
 use crate::RasterError;
 

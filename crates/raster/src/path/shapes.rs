@@ -8,10 +8,9 @@
 //! Its endpoints and end tangents are exact and its midpoint lies on the circle; the radial
 //! error grows like θ⁶ (Goldapp, CAGD 8 (1991)): 2.7·10⁻⁴ for a quarter circle,
 //! 4.2·10⁻⁶ for θ = π/4. We cut arcs into pieces of at most π/4 ([`MAX_ARC_PIECE`]), so the
-//! error is below [`ARC_RELATIVE_ERROR`]·r (0.004 px at r = 1000 px), well inside the
-//! flattening tolerance. For ellipses the same parametric construction is applied to the
-//! circle and then scaled by (rx, ry), an affine map, so the error is at most
-//! `ARC_RELATIVE_ERROR · max(rx, ry)`.
+//! error is below 5·10⁻⁶·r (0.005 px at r = 1000 px), well inside the flattening
+//! tolerance. For ellipses the same parametric construction is applied to the circle and
+//! then scaled by (rx, ry), an affine map, so the error is at most `5·10⁻⁶ · max(rx, ry)`.
 //!
 //! Angles are in radians and increase from +x towards +y (clockwise on screen, since y
 //! points down).
@@ -20,10 +19,6 @@ use super::{Path, Segment};
 
 /// The largest angle one cubic piece of an arc spans.
 pub const MAX_ARC_PIECE: f64 = std::f64::consts::FRAC_PI_4;
-
-/// A bound on the radial error of the cubic arc pieces, relative to the radius (the measured
-/// maximum for θ = π/4 is 4.2·10⁻⁶).
-pub const ARC_RELATIVE_ERROR: f64 = 5e-6;
 
 impl Path {
     /// Appends an elliptical arc about `center` with radii `radii`, from angle `start` through
@@ -112,6 +107,10 @@ impl Path {
 mod tests {
     use super::*;
     use crate::path::flatten::eval_cubic;
+
+    /// The module's bound on the radial error of the cubic arc pieces, relative to the
+    /// radius (the maximum for θ = π/4 is 4.2·10⁻⁶).
+    const ARC_RELATIVE_ERROR: f64 = 5e-6;
 
     /// Dense sampling of every cubic piece of a circle: the radius never deviates by more
     /// than the documented relative error.

@@ -1,11 +1,9 @@
-//! The active edge list (AEL) and the scan-line sweep that turns edges into spans.
-//!
-//! Algorithm (Foley et al. §3.6; Shirley et al., scan-line polygon fill): sweep the
-//! scanlines of the clip from top to bottom; at each scanline merge the edge-table bucket
-//! into the active edge list, keep the list sorted by crossing x (between neighbouring
-//! scanlines the order changes only where edges cross), walk it left to right accumulating
-//! winding, emit the runs where the fill rule says "inside", drop the edges whose last
-//! scanline this was, and step every remaining edge to the next scanline.
+//! The active edge list (AEL) of the scan-line fill: the edges covering the current
+//! scanline, kept sorted by the x where each crosses it, stepped from one scanline to the
+//! next by an exact integer DDA, and read left to right into the runs the fill rule calls
+//! inside (Foley et al. §3.6; Shirley et al., scan-line polygon fill). The sweep that
+//! merges edge-table buckets into it row by row is [`super::scanline`]; its edge records
+//! ([`ActiveEdge`]) come from [`super::edge_table`].
 //!
 //! Exact incremental x. At scanline y (y in pixels, `Y = 256·y` in grid units) an edge from
 //! `top` to `bot` (dy = bot.y − top.y > 0, dx = bot.x − top.x) crosses at
@@ -81,45 +79,8 @@
 use std::fmt::Debug;
 use std::ops::{Add, BitAnd, Shr, Sub};
 
-use super::edge_table::{
-    ceil_div_rem, div_ceil, div_ceil_i128, floor_div_rem, Edge, EdgeTable, SnappedPoint, NIL,
-    SUBPIXEL,
-};
-use super::FillRule;
-use crate::{RasterError, Rect, Span};
-
-/// One edge as the edge table holds it: its DDA state at its first scanline.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ActiveEdge {
-    /// First pixel column at or right of the crossing at the current scanline.
-    pub q: i64,
-    /// Remainder `q·D − N`, in `[0, D)`.
-    pub r: i64,
-    /// Denominator `D = 256·dy`.
-    pub d: i64,
-    /// Whole-pixel part of the per-scanline x step.
-    pub qs: i64,
-    /// Remainder part of the per-scanline x step, in `[0, D)`.
-    pub rs: i64,
-    /// Last scanline covered (inclusive).
-    pub last: i64,
-    /// +1 or −1.
-    pub winding: i32,
-    /// The edge-table index of the edge that continues this one from the row after its
-    /// last (the next edge of the contour through a vertex that is not a local extremum in
-    /// y), or [`NIL`] when none does.
-    pub succ: u32,
-}
-
-impl ActiveEdge {
-    /// Advances to the next scanline.
-    #[inline(always)]
-    pub fn step(&mut self) {
-        let (q, r) = dda_step(self.q, self.r, self.d, self.qs, self.rs);
-        self.q = q;
-        self.r = r;
-    }
-}
+use super::edge_table::{ActiveEdge, NIL};
+use crate::Span;
 
 /// The integer type of the active list's DDA state: `i32` for polygons within the bounds
 /// of the module documentation, `i64` for the rest.
@@ -362,11 +323,6 @@ impl<L: Lane> Default for ActiveEdgeList<L> {
 }
 
 impl<L: Lane> ActiveEdgeList<L> {
-    /// An empty list.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
     /// Empties the list, keeping its allocations.
     pub fn clear(&mut self) {
         self.q.clear();
@@ -375,41 +331,6 @@ impl<L: Lane> ActiveEdgeList<L> {
         self.incoming.clear();
         self.next_retire = i64::MAX;
         self.bidx_valid = false;
-    }
-
-    /// Number of active edges.
-    #[inline]
-    pub fn len(&self) -> usize {
-        self.meta.len()
-    }
-
-    /// True when no edge is active.
-    #[inline]
-    pub fn is_empty(&self) -> bool {
-        self.meta.is_empty()
-    }
-
-    /// The crossing columns at the current scanline, sorted.
-    #[inline]
-    pub fn crossings(&self) -> &[L] {
-        &self.q[..self.meta.len()]
-    }
-
-    /// The active edges in list order, as edge records (for tests and traces).
-    pub fn edges(&self) -> impl Iterator<Item = ActiveEdge> + '_ {
-        self.meta.iter().enumerate().map(|(i, m)| {
-            let (g, k) = (&self.g[i / GROUP], i % GROUP);
-            ActiveEdge {
-                q: self.q[i].wide(),
-                r: g.r[k].wide(),
-                d: g.d[k].wide(),
-                qs: g.qs[k].wide(),
-                rs: g.rs[k].wide(),
-                last: m.last as i64,
-                winding: m.winding,
-                succ: m.succ,
-            }
-        })
     }
 
     /// Sizes the groups for `n` edges (which must equal the new `meta.len()`) and writes
@@ -598,39 +519,10 @@ impl<L: Lane> ActiveEdgeList<L> {
         }
     }
 
-    /// Removes the edges whose last scanline is `y` or earlier (keeping the order). Costs
-    /// nothing on rows before the next retirement.
-    #[inline]
-    pub fn retire(&mut self, y: i64) {
-        if y >= self.next_retire {
-            self.compact(y);
-        }
-    }
-
-    /// Keeps only the edges with `last > y`, in order, and re-pads the lanes.
-    #[inline(never)]
-    fn compact(&mut self, y: i64) {
-        self.bidx_valid = false;
-        let mut k = 0;
-        let mut next = i64::MAX;
-        let n = self.meta.len();
-        let mut sl = self.slots();
-        for i in 0..n {
-            let last = sl.meta[i].last as i64;
-            if last > y {
-                sl.move_slot(i, k);
-                next = next.min(last);
-                k += 1;
-            }
-        }
-        self.shrink(k, n);
-        self.next_retire = next;
-    }
-
     /// Steps every edge to the next scanline and restores the order by `q` when a step
     /// made two edges cross.
     #[inline]
-    pub fn step(&mut self) {
+    fn step(&mut self) {
         if step_groups(&mut self.q, &mut self.g) {
             self.sort();
         }
@@ -877,458 +769,37 @@ fn emit_pairs<L: Lane>(b: &[L], y: i32, cx0: i64, cx1: i64, emit: &mut impl FnMu
     }
 }
 
-/// A reusable scan-line polygon filler: holds the edge table, the active edge list and the
-/// snapped vertices so that repeated fills allocate nothing once warm.
-#[derive(Debug, Default, Clone)]
-pub struct ScanlineFiller {
-    snapped: Vec<Vec<SnappedPoint>>,
-    table: EdgeTable<ActiveEdge>,
-    /// The active list in `i64` lanes, for polygons beyond the `i32` bounds.
-    ael: ActiveEdgeList<i64>,
-    /// The active list in `i32` lanes (see the module documentation for the bounds).
-    ael32: ActiveEdgeList<i32>,
-    /// The last prepared polygon fits `i32` lanes.
-    lanes32: bool,
-    /// Per table edge: already put in the list as a successor (its bucket skips it).
-    placed: Vec<bool>,
-    /// The spans of the current row.
-    row: Vec<Span>,
-    /// Every vertex of the last prepared polygon lies in the clip's columns (grid x in
-    /// `[256·cx0, 256·cx1]`), so every crossing `q` is in `[cx0, cx1]`.
-    inside_x: bool,
-}
-
-impl ScanlineFiller {
-    /// A new filler with empty buffers.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Calls `emit` with every span of the polygon inside `clip`, sorted by y then x.
-    /// The sampling rule is documented in [`crate::polygon`].
-    pub fn for_each_span(
-        &mut self,
-        contours: &[Vec<[f64; 2]>],
-        rule: FillRule,
-        clip: Rect,
-        mut emit: impl FnMut(Span),
-    ) -> Result<(), RasterError> {
-        self.for_each_row(contours, rule, clip, |_, spans| {
-            for s in spans {
-                emit(*s);
-            }
-        })
-    }
-
-    /// Calls `emit(y, spans)` once for every row of the clip that has spans, top to
-    /// bottom, with that row's spans sorted by x: the same spans as
-    /// [`ScanlineFiller::for_each_span`], a row at a time, so that a caller storing pixels
-    /// runs its own loop over a row instead of being called from inside the edge walk.
-    pub fn for_each_row(
-        &mut self,
-        contours: &[Vec<[f64; 2]>],
-        rule: FillRule,
-        clip: Rect,
-        mut emit: impl FnMut(i32, &[Span]),
-    ) -> Result<(), RasterError> {
-        let Some((ry0, ry1)) = self.prepare(contours, clip)? else {
-            return Ok(());
-        };
-        let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
-        let (table, placed, row) = (&self.table, &mut self.placed, &mut self.row);
-        if self.lanes32 {
-            rows_with(
-                table,
-                placed,
-                &mut self.ael32,
-                row,
-                (ry0, ry1),
-                rule,
-                (cx0, cx1),
-                &mut emit,
-            );
-        } else {
-            rows_with(
-                table,
-                placed,
-                &mut self.ael,
-                row,
-                (ry0, ry1),
-                rule,
-                (cx0, cx1),
-                &mut emit,
-            );
-        }
-        Ok(())
-    }
-
-    /// Calls `sink.run(y, x0, x1)` (a closure `FnMut(y, x0, x1)` is a [`RunSink`]) with
-    /// runs `[x0, x1)` of row `y` whose union is exactly the
-    /// inside pixels of [`ScanlineFiller::for_each_span`]: non-empty, inside `clip`,
-    /// disjoint and sorted by y then x, but not necessarily maximal (two runs of a row may
-    /// touch). For callers that only store pixels, where touching runs cost nothing extra
-    /// and merging them would: the runs come straight from the sorted crossings, with no
-    /// span buffer in between.
-    pub fn for_each_run(
-        &mut self,
-        contours: &[Vec<[f64; 2]>],
-        rule: FillRule,
-        clip: Rect,
-        mut sink: impl RunSink,
-    ) -> Result<(), RasterError> {
-        let Some((ry0, ry1)) = self.prepare(contours, clip)? else {
-            return Ok(());
-        };
-        let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
-        let (table, placed) = (&self.table, &mut self.placed);
-        let (rows, cols, inside) = ((ry0, ry1), (cx0, cx1), self.inside_x);
-        if self.lanes32 {
-            runs_with(
-                table,
-                placed,
-                &mut self.ael32,
-                rows,
-                rule,
-                cols,
-                inside,
-                &mut sink,
-            );
-        } else {
-            runs_with(
-                table,
-                placed,
-                &mut self.ael,
-                rows,
-                rule,
-                cols,
-                inside,
-                &mut sink,
-            );
-        }
-        Ok(())
-    }
-
-    /// Snaps the vertices and fills the edge table for `clip`; returns the rows to sweep
-    /// (`None` when no edge covers a row of the clip). Leaves the active list empty.
-    fn prepare(
-        &mut self,
-        contours: &[Vec<[f64; 2]>],
-        clip: Rect,
-    ) -> Result<Option<(i64, i64)>, RasterError> {
-        super::edge_table::snap_contours(contours, &mut self.snapped)?;
-        if clip.is_empty() {
-            return Ok(None);
-        }
-        let (cx0, cy0, cx1, cy1) = (
-            clip.x0 as i64,
-            clip.y0 as i64,
-            clip.x1 as i64,
-            clip.y1 as i64,
-        );
-        // Vertical extent of all edges, clipped: sizes the bucket array. The edges of a
-        // closed contour cover exactly the rows from its highest vertex to its lowest
-        // (`Edge::first_row` of the one, `Edge::last_row` of the other), so the vertices
-        // give the extent without forming the edges; flat contours cover nothing.
-        let (mut ry0, mut ry1) = (i64::MAX, i64::MIN);
-        let (mut xmin, mut xmax) = (i64::MAX, i64::MIN);
-        let (mut gymin, mut gymax) = (i64::MAX, i64::MIN);
-        for c in self.snapped.iter().filter(|c| c.len() >= 3) {
-            let (mut ymin, mut ymax) = (i64::MAX, i64::MIN);
-            for p in c {
-                ymin = ymin.min(p.y);
-                ymax = ymax.max(p.y);
-                xmin = xmin.min(p.x);
-                xmax = xmax.max(p.x);
-            }
-            gymin = gymin.min(ymin);
-            gymax = gymax.max(ymax);
-            let f = div_ceil(ymin, SUBPIXEL).max(cy0);
-            let l = div_ceil(ymax, SUBPIXEL).min(cy1);
-            if f < l {
-                ry0 = ry0.min(f);
-                ry1 = ry1.max(l);
-            }
-        }
-        if ry0 >= ry1 {
-            return Ok(None);
-        }
-        // The `i32` lane bounds of the module documentation (every edge's `dy` is at most
-        // the vertices' y extent, its `|dx|` at most `xmax − xmin`).
-        self.lanes32 = xmin > -LANE32_X && xmax < LANE32_X && gymax - gymin < LANE32_DY;
-        // (Exact on the right, where `q <= cx1` iff `x_e <= 256·cx1`; conservative on the
-        // left, where `q >= cx0` already iff `x_e > 256·(cx0 − 1)`.)
-        self.inside_x = xmin >= cx0 * SUBPIXEL && xmax <= cx1 * SUBPIXEL;
-        self.table.reset(ry0, (ry1 - ry0) as usize);
-        // Grid x of the last pixel centre inside the clip and of the first.
-        let right_limit = (cx1 - 1) * SUBPIXEL;
-        let left_limit = cx0 * SUBPIXEL;
-        let table = &mut self.table;
-        let lanes32 = self.lanes32;
-        // The DDA state of an edge at its first row inside the clip, or None when it
-        // affects no pixel of the clip.
-        let build = |e: &Edge| -> Option<(i64, ActiveEdge)> {
-            let first = e.first_row().max(cy0);
-            let last = e.last_row().min(cy1 - 1);
-            if first > last {
-                return None;
-            }
-            let (minx, maxx) = (e.top.x.min(e.bot.x), e.top.x.max(e.bot.x));
-            if minx > right_limit {
-                // Every crossing lies right of the last pixel centre of the clip: the edge
-                // affects no pixel in the clip.
-                return None;
-            }
-            let act = if maxx <= left_limit {
-                // Every crossing is at or left of the first pixel centre: for the clip the
-                // edge acts as a vertical edge at column cx0.
-                ActiveEdge {
-                    q: cx0,
-                    r: 0,
-                    d: 1,
-                    qs: 0,
-                    rs: 0,
-                    last,
-                    winding: e.winding,
-                    succ: NIL,
-                }
-            } else {
-                let dy = e.bot.y - e.top.y;
-                let dx = e.bot.x - e.top.x;
-                let d = SUBPIXEL * dy;
-                let fy = first * SUBPIXEL - e.top.y;
-                let small = |v: i64| v.unsigned_abs() < 1 << 31;
-                // Within the `i32` lane bounds every factor is small without the checks:
-                // `|top.x| < 2^30`, `|dx| < 2^31`, `dy < 2^23`, and `0 <= fy < dy + 256`
-                // (the edge's first row in the clip is at most its last).
-                let (q, r) = if lanes32 || small(e.top.x) & small(dx) & small(dy) & small(fy) {
-                    // Both products are below 2^62: N fits i64, and so does q·D − N.
-                    ceil_div_rem(e.top.x * dy + fy * dx, d)
-                } else {
-                    let n = e.top.x as i128 * dy as i128 + fy as i128 * dx as i128;
-                    // i128 division is slow; most inputs fit i64.
-                    let (q, r) = match i64::try_from(n) {
-                        Ok(n64) => {
-                            let (q, r) = ceil_div_rem(n64, d);
-                            (q as i128, r as i128)
-                        }
-                        _ => {
-                            let q = div_ceil_i128(n, d as i128);
-                            (q, q * d as i128 - n)
-                        }
-                    };
-                    (q as i64, r as i64)
-                };
-                let (qs, rs) = floor_div_rem(SUBPIXEL * dx, d);
-                ActiveEdge {
-                    q,
-                    r,
-                    d,
-                    qs,
-                    rs,
-                    last,
-                    winding: e.winding,
-                    succ: NIL,
-                }
-            };
-            Some((first, act))
-        };
-        // Links each edge to its successor: of two consecutive non-horizontal edges of a
-        // contour (horizontal ones between them cover no row), when both go down the second
-        // continues the first, when both go up the first continues the second; either way
-        // the continuing edge starts on the row after the other's last (checked).
-        let link = |table: &mut EdgeTable<ActiveEdge>, a: (Edge, u32), b: (Edge, u32)| {
-            let ((ea, ia), (eb, ib)) = (a, b);
-            if ia == NIL || ib == NIL || ea.winding != eb.winding {
-                return;
-            }
-            let (from, to, to_first) = if ea.winding > 0 {
-                (ia, ib, eb.first_row())
-            } else {
-                (ib, ia, ea.first_row())
-            };
-            if table.edges[from as usize].last + 1 == to_first.max(cy0) {
-                table.edges[from as usize].succ = to;
-            }
-        };
-        for c in self.snapped.iter().filter(|c| c.len() >= 3) {
-            let mut first: Option<(Edge, u32)> = None;
-            let mut prev: Option<(Edge, u32)> = None;
-            let mut a = c[c.len() - 1];
-            for &b in c {
-                let Some(e) = Edge::new(a, b) else {
-                    a = b;
-                    continue;
-                };
-                a = b;
-                let id = match build(&e) {
-                    Some((row, act)) => {
-                        table.insert(row, act);
-                        (table.edges.len() - 1) as u32
-                    }
-                    None => NIL,
-                };
-                if let Some(p) = prev {
-                    link(table, p, (e, id));
-                } else {
-                    first = Some((e, id));
-                }
-                prev = Some((e, id));
-            }
-            if let (Some(p), Some(f)) = (prev, first) {
-                if p.1 != f.1 {
-                    link(table, p, f);
-                }
-            }
-        }
-        self.placed.clear();
-        self.placed.resize(table.edges.len(), false);
-        if self.lanes32 {
-            self.ael32.clear();
-        } else {
-            self.ael.clear();
-        }
-        Ok(Some((ry0, ry1)))
-    }
-
-    /// All spans of the polygon inside `clip`, appended to `out`.
-    pub fn spans_into(
-        &mut self,
-        contours: &[Vec<[f64; 2]>],
-        rule: FillRule,
-        clip: Rect,
-        out: &mut Vec<Span>,
-    ) -> Result<(), RasterError> {
-        self.for_each_span(contours, rule, clip, |s| out.push(s))
-    }
-}
-
-/// A consumer of the runs of [`ScanlineFiller::for_each_run`]. Any `FnMut(y, x0, x1)` is
-/// one; a type of its own lets a pixel store mark its `run` `#[inline(always)]`, so that
-/// the store is compiled into the sweep's run loop instead of being called per run.
-pub trait RunSink {
-    /// Takes the run `[x0, x1)` of row `y`.
-    fn run(&mut self, y: i32, x0: i32, x1: i32);
-}
-
-impl<F: FnMut(i32, i32, i32)> RunSink for F {
-    #[inline(always)]
-    fn run(&mut self, y: i32, x0: i32, x1: i32) {
-        self(y, x0, x1)
-    }
-}
-
-/// `i32` lanes hold the DDA state exactly when every snapped `|x|` is below this (grid
-/// units; 4 194 304 px) ...
-pub const LANE32_X: i64 = 1 << 30;
-/// ... and the snapped vertices' y extent is below this (grid units; 32 768 px).
-pub const LANE32_DY: i64 = 1 << 23;
-
-/// The maximal spans of every row, handed to `emit` a row at a time (the sweep of
-/// [`ScanlineFiller::for_each_row`] in lanes of `L`).
-#[allow(clippy::too_many_arguments)]
-fn rows_with<L: Lane>(
-    table: &EdgeTable<ActiveEdge>,
-    placed: &mut [bool],
-    ael: &mut ActiveEdgeList<L>,
-    row: &mut Vec<Span>,
-    (ry0, ry1): (i64, i64),
-    rule: FillRule,
-    (cx0, cx1): (i64, i64),
-    emit: &mut impl FnMut(i32, &[Span]),
-) {
-    sweep(table, placed, ael, ry0, ry1, |ael, y| {
-        row.clear();
-        let mut push = |s: Span| row.push(s);
-        match rule {
-            FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut push),
-            FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut push),
-        }
-        if !row.is_empty() {
-            emit(y as i32, row);
-        }
-    });
-}
-
-/// The unmerged runs of every row into `sink` (the sweep of
-/// [`ScanlineFiller::for_each_run`] in lanes of `L`). `inside` says every crossing lies in
-/// `[cx0, cx1]`, so the runs need no clipping.
-#[allow(clippy::too_many_arguments)]
-fn runs_with<L: Lane>(
-    table: &EdgeTable<ActiveEdge>,
-    placed: &mut [bool],
-    ael: &mut ActiveEdgeList<L>,
-    (ry0, ry1): (i64, i64),
-    rule: FillRule,
-    (cx0, cx1): (i64, i64),
-    inside: bool,
-    sink: &mut impl RunSink,
-) {
-    let mut run = |a: i64, b: i64, y: i64| sink.run(y as i32, a as i32, b as i32);
-    // When every vertex lies in the clip's columns (grid x in `[256·cx0, 256·cx1]`),
-    // every crossing does, and so does its first pixel centre at or right of it:
-    // `cx0 <= q <= cx1`, and the runs need no clipping.
-    match (rule, inside) {
-        (FillRule::NonZero, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-            ael.emit_runs::<false, true>(cx0, cx1, &mut |a, b| run(a, b, y))
-        }),
-        (FillRule::NonZero, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-            ael.emit_runs::<false, false>(cx0, cx1, &mut |a, b| run(a, b, y))
-        }),
-        (FillRule::EvenOdd, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-            ael.emit_runs::<true, true>(cx0, cx1, &mut |a, b| run(a, b, y))
-        }),
-        (FillRule::EvenOdd, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-            ael.emit_runs::<true, false>(cx0, cx1, &mut |a, b| run(a, b, y))
-        }),
-    }
-}
-
-/// The sweep over rows `ry0..ry1` of a filled edge table: at each row the bucket's edges
-/// (those not already placed as successors) are merged into the active list, `row(ael, y)`
-/// reads the row, and the list advances to the next row.
-#[inline(always)]
-fn sweep<L: Lane>(
-    table: &EdgeTable<ActiveEdge>,
-    placed: &mut [bool],
-    ael: &mut ActiveEdgeList<L>,
-    ry0: i64,
-    ry1: i64,
-    mut row: impl FnMut(&mut ActiveEdgeList<L>, i64),
-) {
-    let heads = &table.head[..(ry1 - ry0) as usize];
-    for (y, &head) in (ry0..ry1).zip(heads) {
-        if head != NIL {
-            // The first few edges of a bucket go straight in (most buckets hold one or
-            // two: a local minimum of a contour); the rest of a big bucket is sorted and
-            // merged in O(n + k log k). Either way the list ends as the stable sort of
-            // the listed edges followed by the bucket's.
-            let mut it = head;
-            let mut direct = 0;
-            while it != NIL {
-                if !placed[it as usize] {
-                    if direct < 4 {
-                        ael.insert(&table.edges[it as usize]);
-                        direct += 1;
-                    } else {
-                        ael.queue(table.edges[it as usize]);
-                    }
-                }
-                it = table.next[it as usize];
-            }
-            ael.merge_incoming();
-        }
-        row(ael, y);
-        if y + 1 < ry1 {
-            ael.advance(y, &table.edges, placed);
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
+
+    /// The listed edges in list order, as edge records.
+    fn edges<L: Lane>(ael: &ActiveEdgeList<L>) -> Vec<ActiveEdge> {
+        ael.meta
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let (g, k) = (&ael.g[i / GROUP], i % GROUP);
+                ActiveEdge {
+                    q: ael.q[i].wide(),
+                    r: g.r[k].wide(),
+                    d: g.d[k].wide(),
+                    qs: g.qs[k].wide(),
+                    rs: g.rs[k].wide(),
+                    last: m.last as i64,
+                    winding: m.winding,
+                    succ: m.succ,
+                }
+            })
+            .collect()
+    }
+
+    /// The crossing columns of the listed edges, in list order.
+    fn crossings<L: Lane>(ael: &ActiveEdgeList<L>) -> &[L] {
+        &ael.q[..ael.meta.len()]
+    }
 
     fn random_edge(rng: &mut Pcg64, y: i64) -> ActiveEdge {
         let d = rng.gen_range(1..2000i64);
@@ -1398,7 +869,7 @@ mod tests {
                 v
             };
             let new: Vec<ActiveEdge> = (0..k).map(|_| random_edge(&mut rng, y)).collect();
-            let mut ael = ActiveEdgeList::<L>::new();
+            let mut ael = ActiveEdgeList::<L>::default();
             for e in &old {
                 ael.queue(*e);
             }
@@ -1410,7 +881,7 @@ mod tests {
             // Merged = stable sort of the old list followed by the new edges.
             let mut want: Vec<ActiveEdge> = old.iter().chain(&new).copied().collect();
             want.sort_by_key(|e| e.q);
-            assert_eq!(ael.edges().collect::<Vec<_>>(), want, "merge, case {case}");
+            assert_eq!(edges(&ael), want, "merge, case {case}");
 
             let (cx0, cx1) = (rng.gen_range(-8..3), rng.gen_range(3..12));
             for even_odd in [false, true] {
@@ -1425,8 +896,8 @@ mod tests {
                 assert_eq!(got, def, "case {case}, even_odd {even_odd}");
             }
 
-            ael.retire(y);
-            ael.step();
+            // No successors: the retiring edges leave.
+            ael.advance(y, &[], &mut []);
             let mut stepped: Vec<ActiveEdge> = want
                 .iter()
                 .filter(|e| e.last > y)
@@ -1443,12 +914,8 @@ mod tests {
                 })
                 .collect();
             stepped.sort_by_key(|e| e.q);
-            assert_eq!(
-                ael.edges().collect::<Vec<_>>(),
-                stepped,
-                "step, case {case}"
-            );
-            assert!(ael.crossings().windows(2).all(|w| w[0] <= w[1]));
+            assert_eq!(edges(&ael), stepped, "step, case {case}");
+            assert!(crossings(&ael).windows(2).all(|w| w[0] <= w[1]));
             // The row after: the NonZero boundaries cached for the first row are reused
             // when the step kept the order and found again when it did not.
             for even_odd in [false, true] {
@@ -1465,52 +932,11 @@ mod tests {
         }
     }
 
-    /// The lane width follows the bounds of the module documentation: `i32` exactly when
-    /// every snapped `|x| < 2^30` and the y extent is below `2^23` grid units.
-    #[test]
-    fn lane_choice_follows_the_bounds() {
-        // Written out, not the constants of the module (a moved constant must fail here).
-        const LANE32_X: i64 = 1 << 30;
-        const LANE32_DY: i64 = 1 << 23;
-        let px = |g: i64| g as f64 / 256.0;
-        let clip = Rect::new(-10, -10, 10, 10);
-        let mut f = ScanlineFiller::new();
-        let lanes32 = |f: &mut ScanlineFiller, c: Vec<[f64; 2]>| {
-            assert!(f.prepare(&[c], clip).unwrap().is_some());
-            f.lanes32
-        };
-        let y0 = -2560;
-        // Wide: a flat edge from x = −a to x = b.
-        let wide = |a: i64, b: i64| vec![[px(-a), px(y0)], [px(b), px(y0 + 1)], [0.0, 20.0]];
-        assert!(lanes32(&mut f, wide(LANE32_X - 1, LANE32_X - 1)));
-        assert!(!lanes32(&mut f, wide(LANE32_X, LANE32_X - 1)));
-        assert!(!lanes32(&mut f, wide(LANE32_X - 1, LANE32_X)));
-        // Tall: the y extent of all contours.
-        let tall = |ext: i64| vec![[px(-2560), px(y0)], [px(2560), px(y0)], [0.0, px(y0 + ext)]];
-        assert!(lanes32(&mut f, tall(LANE32_DY - 1)));
-        assert!(!lanes32(&mut f, tall(LANE32_DY)));
-        let two = [tall(5120), {
-            let mut c = tall(5120);
-            c[2][1] = px(y0 - (LANE32_DY - 5120));
-            c
-        }];
-        assert!(f.prepare(&two, clip).unwrap().is_some() && !f.lanes32);
-        // Huge input takes the i64 lanes.
-        assert!(!lanes32(
-            &mut f,
-            vec![[-1e9, -1e9], [1e9, -1e9], [0.0, 1e9]]
-        ));
-        assert!(lanes32(
-            &mut f,
-            vec![[-50.0, -50.0], [50.0, -50.0], [0.0, 50.0]]
-        ));
-    }
-
     /// A bucket of many edges merges in O(n + k log k) and stays sorted.
     #[test]
     fn large_bucket_merges_sorted() {
         let mut rng = Pcg64::seed_from_u64(5);
-        let mut ael = ActiveEdgeList::<i64>::new();
+        let mut ael = ActiveEdgeList::<i64>::default();
         for _ in 0..3 {
             for _ in 0..5000 {
                 let mut e = random_edge(&mut rng, 0);
@@ -1518,8 +944,8 @@ mod tests {
                 ael.queue(e);
             }
             ael.merge_incoming();
-            assert!(ael.crossings().windows(2).all(|w| w[0] <= w[1]));
+            assert!(crossings(&ael).windows(2).all(|w| w[0] <= w[1]));
         }
-        assert_eq!(ael.len(), 15_000);
+        assert_eq!(ael.meta.len(), 15_000);
     }
 }

@@ -51,7 +51,7 @@
 
 use super::edge_table::{snap, MAX_SNAPPED, SUBPIXEL};
 use super::FillRule;
-use crate::{canvas::MAX_PIXELS, RasterError, Rect};
+use crate::{geom::MAX_PIXELS, RasterError, Rect};
 
 /// An edge in clip-local pixel-edge coordinates (the clip's top-left pixel square is
 /// `[0,1]²`, `y0 < y1`) with its sweep state: its x at the current band's top and bottom,

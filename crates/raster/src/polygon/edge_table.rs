@@ -14,7 +14,7 @@
 //! - horizontal edges (equal snapped y) are dropped: they cover no scanline under the
 //!   half-open rule `min(a.y, b.y) <= y < max(a.y, b.y)`.
 
-use crate::RasterError;
+use crate::{RasterError, Rect};
 
 /// Subpixel grid: vertices are snapped to multiples of 1/256 pixel.
 pub const SUBPIXEL: i64 = 256;
@@ -169,24 +169,6 @@ impl Edge {
     }
 }
 
-/// Calls `f` with every non-horizontal edge of every contour (each contour closed from its
-/// last vertex back to its first). Contours with fewer than 3 vertices are skipped: they
-/// enclose no area.
-pub fn for_each_edge(contours: &[Vec<SnappedPoint>], mut f: impl FnMut(Edge)) {
-    for c in contours {
-        if c.len() < 3 {
-            continue;
-        }
-        let mut prev = c[c.len() - 1];
-        for &p in c {
-            if let Some(e) = Edge::new(prev, p) {
-                f(e);
-            }
-            prev = p;
-        }
-    }
-}
-
 /// `ceil(a / b)` for `b > 0`.
 #[inline]
 pub fn div_ceil(a: i64, b: i64) -> i64 {
@@ -272,35 +254,230 @@ impl<E> EdgeTable<E> {
         self.next.push(*h);
         *h = id;
     }
+}
 
-    /// The edges of the bucket for scanline `row` (relative index), newest first.
-    #[inline]
-    pub fn bucket(&self, rel_row: usize) -> BucketIter<'_, E> {
-        BucketIter {
-            table: self,
-            cur: self.head[rel_row],
+/// One edge as the edge table holds it: its DDA state at its first scanline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ActiveEdge {
+    /// First pixel column at or right of the crossing at the current scanline.
+    pub q: i64,
+    /// Remainder `q·D − N`, in `[0, D)`.
+    pub r: i64,
+    /// Denominator `D = 256·dy`.
+    pub d: i64,
+    /// Whole-pixel part of the per-scanline x step.
+    pub qs: i64,
+    /// Remainder part of the per-scanline x step, in `[0, D)`.
+    pub rs: i64,
+    /// Last scanline covered (inclusive).
+    pub last: i64,
+    /// +1 or −1.
+    pub winding: i32,
+    /// The edge-table index of the edge that continues this one from the row after its
+    /// last (the next edge of the contour through a vertex that is not a local extremum in
+    /// y), or [`NIL`] when none does.
+    pub succ: u32,
+}
+
+/// `i32` lanes hold the DDA state exactly when every snapped `|x|` is below this (grid
+/// units; 4 194 304 px) ...
+pub const LANE32_X: i64 = 1 << 30;
+/// ... and the snapped vertices' y extent is below this (grid units; 32 768 px).
+pub const LANE32_DY: i64 = 1 << 23;
+
+/// What [`fill_table`] found out about the polygon besides its edges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct TableRows {
+    /// The rows to sweep, half-open: the rows of the clip that some edge covers.
+    pub rows: (i64, i64),
+    /// The DDA state fits `i32` lanes (the bounds [`LANE32_X`] and [`LANE32_DY`]).
+    pub lanes32: bool,
+    /// Every vertex lies in the clip's columns (grid x in `[256·cx0, 256·cx1]`), so every
+    /// crossing `q` is in `[cx0, cx1]`.
+    pub inside_x: bool,
+}
+
+/// Fills `table` with the edges of the snapped contours that affect a pixel of `clip`, each
+/// as its DDA state at its first row inside the clip, in the bucket of that row, and linked
+/// to its successor ([`ActiveEdge::succ`]). Returns `None` when no edge covers a row of the
+/// clip (the table is then left as it was).
+///
+/// Edges are clipped to the clip's rows before any work; an edge wholly left of the clip
+/// becomes a vertical edge at its left side and one wholly right of it is dropped, so that
+/// huge coordinates cost no more than small ones. The initial crossing is exact: formed in
+/// `i64` when the products fit, else in `i128`.
+pub(crate) fn fill_table(
+    snapped: &[Vec<SnappedPoint>],
+    clip: Rect,
+    table: &mut EdgeTable<ActiveEdge>,
+) -> Option<TableRows> {
+    if clip.is_empty() {
+        return None;
+    }
+    let (cx0, cy0, cx1, cy1) = (
+        clip.x0 as i64,
+        clip.y0 as i64,
+        clip.x1 as i64,
+        clip.y1 as i64,
+    );
+    // Vertical extent of all edges, clipped: sizes the bucket array. The edges of a
+    // closed contour cover exactly the rows from its highest vertex to its lowest
+    // (`Edge::first_row` of the one, `Edge::last_row` of the other), so the vertices
+    // give the extent without forming the edges; flat contours cover nothing.
+    let (mut ry0, mut ry1) = (i64::MAX, i64::MIN);
+    let (mut xmin, mut xmax) = (i64::MAX, i64::MIN);
+    let (mut gymin, mut gymax) = (i64::MAX, i64::MIN);
+    for c in snapped.iter().filter(|c| c.len() >= 3) {
+        let (mut ymin, mut ymax) = (i64::MAX, i64::MIN);
+        for p in c {
+            ymin = ymin.min(p.y);
+            ymax = ymax.max(p.y);
+            xmin = xmin.min(p.x);
+            xmax = xmax.max(p.x);
+        }
+        gymin = gymin.min(ymin);
+        gymax = gymax.max(ymax);
+        let f = div_ceil(ymin, SUBPIXEL).max(cy0);
+        let l = div_ceil(ymax, SUBPIXEL).min(cy1);
+        if f < l {
+            ry0 = ry0.min(f);
+            ry1 = ry1.max(l);
         }
     }
-}
-
-/// Iterator over one bucket of an [`EdgeTable`].
-#[derive(Debug)]
-pub struct BucketIter<'a, E> {
-    table: &'a EdgeTable<E>,
-    cur: u32,
-}
-
-impl<'a, E> Iterator for BucketIter<'a, E> {
-    type Item = &'a E;
-    #[inline]
-    fn next(&mut self) -> Option<&'a E> {
-        if self.cur == NIL {
+    if ry0 >= ry1 {
+        return None;
+    }
+    // The `i32` lane bounds of the module documentation (every edge's `dy` is at most
+    // the vertices' y extent, its `|dx|` at most `xmax − xmin`).
+    let lanes32 = xmin > -LANE32_X && xmax < LANE32_X && gymax - gymin < LANE32_DY;
+    // (Exact on the right, where `q <= cx1` iff `x_e <= 256·cx1`; conservative on the
+    // left, where `q >= cx0` already iff `x_e > 256·(cx0 − 1)`.)
+    let inside_x = xmin >= cx0 * SUBPIXEL && xmax <= cx1 * SUBPIXEL;
+    table.reset(ry0, (ry1 - ry0) as usize);
+    // Grid x of the last pixel centre inside the clip and of the first.
+    let right_limit = (cx1 - 1) * SUBPIXEL;
+    let left_limit = cx0 * SUBPIXEL;
+    // The DDA state of an edge at its first row inside the clip, or None when it
+    // affects no pixel of the clip.
+    let build = |e: &Edge| -> Option<(i64, ActiveEdge)> {
+        let first = e.first_row().max(cy0);
+        let last = e.last_row().min(cy1 - 1);
+        if first > last {
             return None;
         }
-        let i = self.cur as usize;
-        self.cur = self.table.next[i];
-        Some(&self.table.edges[i])
+        let (minx, maxx) = (e.top.x.min(e.bot.x), e.top.x.max(e.bot.x));
+        if minx > right_limit {
+            // Every crossing lies right of the last pixel centre of the clip: the edge
+            // affects no pixel in the clip.
+            return None;
+        }
+        let act = if maxx <= left_limit {
+            // Every crossing is at or left of the first pixel centre: for the clip the
+            // edge acts as a vertical edge at column cx0.
+            ActiveEdge {
+                q: cx0,
+                r: 0,
+                d: 1,
+                qs: 0,
+                rs: 0,
+                last,
+                winding: e.winding,
+                succ: NIL,
+            }
+        } else {
+            let dy = e.bot.y - e.top.y;
+            let dx = e.bot.x - e.top.x;
+            let d = SUBPIXEL * dy;
+            let fy = first * SUBPIXEL - e.top.y;
+            let small = |v: i64| v.unsigned_abs() < 1 << 31;
+            // Within the `i32` lane bounds every factor is small without the checks:
+            // `|top.x| < 2^30`, `|dx| < 2^31`, `dy < 2^23`, and `0 <= fy < dy + 256`
+            // (the edge's first row in the clip is at most its last).
+            let (q, r) = if lanes32 || small(e.top.x) & small(dx) & small(dy) & small(fy) {
+                // Both products are below 2^62: N fits i64, and so does q·D − N.
+                ceil_div_rem(e.top.x * dy + fy * dx, d)
+            } else {
+                let n = e.top.x as i128 * dy as i128 + fy as i128 * dx as i128;
+                // i128 division is slow; most inputs fit i64.
+                let (q, r) = match i64::try_from(n) {
+                    Ok(n64) => {
+                        let (q, r) = ceil_div_rem(n64, d);
+                        (q as i128, r as i128)
+                    }
+                    _ => {
+                        let q = div_ceil_i128(n, d as i128);
+                        (q, q * d as i128 - n)
+                    }
+                };
+                (q as i64, r as i64)
+            };
+            let (qs, rs) = floor_div_rem(SUBPIXEL * dx, d);
+            ActiveEdge {
+                q,
+                r,
+                d,
+                qs,
+                rs,
+                last,
+                winding: e.winding,
+                succ: NIL,
+            }
+        };
+        Some((first, act))
+    };
+    // Links each edge to its successor: of two consecutive non-horizontal edges of a
+    // contour (horizontal ones between them cover no row), when both go down the second
+    // continues the first, when both go up the first continues the second; either way
+    // the continuing edge starts on the row after the other's last (checked).
+    let link = |table: &mut EdgeTable<ActiveEdge>, a: (Edge, u32), b: (Edge, u32)| {
+        let ((ea, ia), (eb, ib)) = (a, b);
+        if ia == NIL || ib == NIL || ea.winding != eb.winding {
+            return;
+        }
+        let (from, to, to_first) = if ea.winding > 0 {
+            (ia, ib, eb.first_row())
+        } else {
+            (ib, ia, ea.first_row())
+        };
+        if table.edges[from as usize].last + 1 == to_first.max(cy0) {
+            table.edges[from as usize].succ = to;
+        }
+    };
+    for c in snapped.iter().filter(|c| c.len() >= 3) {
+        let mut first: Option<(Edge, u32)> = None;
+        let mut prev: Option<(Edge, u32)> = None;
+        let mut a = c[c.len() - 1];
+        for &b in c {
+            let Some(e) = Edge::new(a, b) else {
+                a = b;
+                continue;
+            };
+            a = b;
+            let id = match build(&e) {
+                Some((row, act)) => {
+                    table.insert(row, act);
+                    (table.edges.len() - 1) as u32
+                }
+                None => NIL,
+            };
+            if let Some(p) = prev {
+                link(table, p, (e, id));
+            } else {
+                first = Some((e, id));
+            }
+            prev = Some((e, id));
+        }
+        if let (Some(p), Some(f)) = (prev, first) {
+            if p.1 != f.1 {
+                link(table, p, f);
+            }
+        }
     }
+    Some(TableRows {
+        rows: (ry0, ry1),
+        lanes32,
+        inside_x,
+    })
 }
 
 #[cfg(test)]

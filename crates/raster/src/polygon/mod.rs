@@ -44,16 +44,18 @@
 //! [`Antialias::Exact`] is [`polygon_coverage`], exact area by signed-area accumulation
 //! ([`coverage`]).
 
-pub mod active_edges;
-pub mod coverage;
-pub mod edge_table;
-pub mod fill_rule;
+mod active_edges;
+mod coverage;
+mod edge_table;
+mod fill_rule;
+mod scanline;
 
-pub use active_edges::ScanlineFiller;
 pub use coverage::{CoverageRasterizer, CoverageRun};
 pub use fill_rule::FillRule;
+pub use scanline::{RunSink, ScanlineFiller};
 
-use crate::{canvas::MAX_PIXELS, RasterError, Rect, Span};
+use crate::geom::MAX_PIXELS;
+use crate::{RasterError, Rect, Span};
 
 /// The spans of a polygon (one or more closed contours) inside `clip`, by the exact
 /// sampling rule of this module, sorted by y then x.

@@ -1,19 +1,6 @@
 //! The midpoint circle (Bresenham 1977; the lecture's version of Shirley et al. §8.1's
-//! implicit-curve drawing), its clipped form at O(visible) cost, and filled disk spans.
-//!
-//! # Pixel rule
-//! For radius `r`, take the top octant `0 <= x <= y` (offsets from the centre; y points down,
-//! so this octant is drawn below the centre; the other seven are its mirror images). In
-//! column `x` the pixel row is decided at the midpoint `(x, y − ½)` of the implicit function
-//! `F(x, y) = x² + y² − r²`: the largest `y` with `F(x, y − ½) <= 0`. In closed form
-//!
-//! ```text
-//! y(x) = ⌊(1 + isqrt(4r² − 4x²)) / 2⌋,   for x = 0, 1, … while x <= y(x),
-//! ```
-//!
-//! and the circle is the union of the eight images `(±x, ±y)`, `(±y, ±x)`. **Every pixel is
-//! yielded exactly once**: where two octants meet (`x = 0`, or `x = y`) the shared image is
-//! emitted by one of them only, and `r = 0` is the single pixel at the centre.
+//! implicit-curve drawing), its clipped form at O(visible) cost, and filled disk spans. The
+//! pixel rule is stated on [`circle_points`].
 //!
 //! # The incremental algorithm
 //! Starting at `(0, r)`, the decision variable is `D = 4·F(x + 1, y − ½)` (scaled by 4 to stay
@@ -124,7 +111,7 @@ fn phase_mask(a: i64, b: i64) -> u8 {
     }
 }
 
-/// The pixels of the midpoint circle (see the [module docs](self)), each exactly once.
+/// The pixels of the midpoint circle (see [`circle_points`]), each exactly once.
 /// Pixels whose coordinates do not fit `i32` are skipped.
 #[derive(Debug, Clone)]
 pub struct CirclePoints {
@@ -178,6 +165,20 @@ impl Iterator for CirclePoints {
 
 /// The midpoint circle of `radius` around `center`: every pixel exactly once, in octant
 /// steps (8 images per step). Pixels outside the `i32` plane are skipped.
+///
+/// # Pixel rule
+/// For radius `r`, take the top octant `0 <= x <= y` (offsets from the centre; y points down,
+/// so this octant is drawn below the centre; the other seven are its mirror images). In
+/// column `x` the pixel row is decided at the midpoint `(x, y − ½)` of the implicit function
+/// `F(x, y) = x² + y² − r²`: the largest `y` with `F(x, y − ½) <= 0`. In closed form
+///
+/// ```text
+/// y(x) = ⌊(1 + isqrt(4r² − 4x²)) / 2⌋,   for x = 0, 1, … while x <= y(x),
+/// ```
+///
+/// and the circle is the union of the eight images `(±x, ±y)`, `(±y, ±x)`. **Every pixel is
+/// yielded exactly once**: where two octants meet (`x = 0`, or `x = y`) the shared image is
+/// emitted by one of them only, and `r = 0` is the single pixel at the centre.
 ///
 /// ```
 /// use scanray_raster::{circle_points, Point};
@@ -255,7 +256,7 @@ const ARCS: [Arc; 8] = [
 ];
 
 /// The pixels of [`circle_points`] inside a clip rect, at a cost independent of the radius
-/// (see the [module docs](self)). Order: arc by arc.
+/// (see [`circle_points_clipped`]). Order: arc by arc.
 #[derive(Debug, Clone)]
 pub struct CirclePointsClipped {
     cx: i64,

@@ -34,13 +34,13 @@ impl Canvas {
         }
     }
 
-    /// Draws the midpoint line from `p0` to `p1` (see [`crate::line`]), clipped to the canvas.
+    /// Draws the midpoint line from `p0` to `p1` (see [`crate::line_points`]), clipped to the canvas.
     pub fn draw_line(&mut self, p0: impl Into<Point>, p1: impl Into<Point>, color: Rgba8) {
         let it = line_points_clipped(p0, p1, self.bounds());
         self.plot_points(it, color);
     }
 
-    /// Draws the midpoint circle (see [`crate::circle`]), clipped to the canvas; every pixel
+    /// Draws the midpoint circle (see [`crate::circle_points`]), clipped to the canvas; every pixel
     /// is written once, so translucent colours blend once.
     pub fn draw_circle(&mut self, center: impl Into<Point>, radius: u32, color: Rgba8) {
         let it = circle_points_clipped(center, radius, self.bounds());
@@ -54,9 +54,9 @@ impl Canvas {
         }
     }
 
-    /// Draws the midpoint ellipse with semi-axes `semi_x`, `semi_y` (see [`crate::ellipse`]),
+    /// Draws the midpoint ellipse with semi-axes `semi_x`, `semi_y` (see [`crate::ellipse_points`]),
     /// skipping off-canvas pixels. Errors when a semi-axis exceeds
-    /// [`crate::ellipse::MAX_SEMI_AXIS`].
+    /// [`crate::MAX_SEMI_AXIS`].
     pub fn draw_ellipse(
         &mut self,
         center: impl Into<Point>,

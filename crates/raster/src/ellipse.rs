@@ -1,33 +1,7 @@
 //! The two-region midpoint ellipse (Pitteway 1967; Van Aken 1984; Shirley et al. §8.1's
 //! implicit-curve drawing) for an axis-aligned ellipse with integer semi-axes `a` (along x)
-//! and `b` (along y), every pixel exactly once.
-//!
-//! # Pixel rule (exact, tested against an integer oracle)
-//! Work in the quadrant `u, v >= 0` (offsets from the centre) with the implicit function
-//! `F(u, v) = b²u² + a²v² − a²b²`; the other quadrants are mirror images, and pixels on an
-//! axis (`u = 0` or `v = 0`) are emitted once. The quadrant is one 8-connected walk from
-//! `(0, b)` to `(a, 0)`:
-//!
-//! 1. **Region 1** (the flat part, one pixel per column): start at `(0, b)`. While
-//!    `u < a`, `v > 0` and the gradient at the next midpoint is still flat,
-//!    `2b²(u + 1) < a²(2v − 1)`, step to column `u + 1`, keeping `v` if the midpoint
-//!    `(u + 1, v − ½)` is inside (`F <= 0`), else `v − 1`. Equivalently, with the
-//!    column-nearest row `v*(u) = ⌊(1 + isqrt(⌊4b²(a² − u²)/a²⌋))/2⌋`, the new row is
-//!    `v*(u + 1)` clamped to `[v − 1, v]`.
-//! 2. **Region 2** (the steep part, one pixel per row): from the last region-1 pixel
-//!    `(U, V)`, for rows `w = V − 1` down to 0, step to `u + 1` if the midpoint `(u + ½, w)`
-//!    is inside, else keep `u`. Equivalently, with the row-nearest column
-//!    `u*(w) = ⌊(1 + isqrt(⌊4a²(b² − w²)/b²⌋))/2⌋`, the new column is `u*(w)` clamped to
-//!    `[u, u + 1]`.
-//! 3. **Tail**: if the walk reaches row 0 before column `a` (very flat ellipses, where region
-//!    1 stops at `v = 0`), the pixels `(u, 0)` up to `u = a` complete it.
-//!
-//! The clamps never bind on ordinary ellipses; they make the walk 8-connected by
-//! construction. Each step moves strictly forward, so no pixel repeats. Degenerate axes
-//! follow from the same walk: `a = 0` is the vertical segment `|v| <= b`, `b = 0` the
-//! horizontal one, and `a = b = 0` one pixel. For `a = b` this is the midpoint circle except
-//! possibly at the octant junction (the region switch is a gradient test, the circle's an
-//! `x <= y` test).
+//! and `b` (along y), every pixel exactly once. The pixel rule is stated on
+//! [`ellipse_points`].
 //!
 //! # Incremental form
 //! Both decision variables are `4F` at the midpoint, updated with second-order differences
@@ -48,7 +22,7 @@ enum Stage {
     Done,
 }
 
-/// The pixels of a midpoint ellipse, each exactly once (see the [module docs](self)).
+/// The pixels of a midpoint ellipse, each exactly once (see [`ellipse_points`]).
 /// Pixels whose coordinates do not fit `i32` are skipped.
 #[derive(Debug, Clone)]
 pub struct EllipsePoints {
@@ -162,6 +136,33 @@ impl Iterator for EllipsePoints {
 
 /// The midpoint ellipse with semi-axes `semi_x` (along x) and `semi_y` (along y) around
 /// `center`, every pixel once. Errors when a semi-axis exceeds [`MAX_SEMI_AXIS`].
+///
+/// # Pixel rule (exact, tested against an integer oracle)
+/// Work in the quadrant `u, v >= 0` (offsets from the centre) with the implicit function
+/// `F(u, v) = b²u² + a²v² − a²b²`; the other quadrants are mirror images, and pixels on an
+/// axis (`u = 0` or `v = 0`) are emitted once. The quadrant is one 8-connected walk from
+/// `(0, b)` to `(a, 0)`:
+///
+/// 1. **Region 1** (the flat part, one pixel per column): start at `(0, b)`. While
+///    `u < a`, `v > 0` and the gradient at the next midpoint is still flat,
+///    `2b²(u + 1) < a²(2v − 1)`, step to column `u + 1`, keeping `v` if the midpoint
+///    `(u + 1, v − ½)` is inside (`F <= 0`), else `v − 1`. Equivalently, with the
+///    column-nearest row `v*(u) = ⌊(1 + isqrt(⌊4b²(a² − u²)/a²⌋))/2⌋`, the new row is
+///    `v*(u + 1)` clamped to `[v − 1, v]`.
+/// 2. **Region 2** (the steep part, one pixel per row): from the last region-1 pixel
+///    `(U, V)`, for rows `w = V − 1` down to 0, step to `u + 1` if the midpoint `(u + ½, w)`
+///    is inside, else keep `u`. Equivalently, with the row-nearest column
+///    `u*(w) = ⌊(1 + isqrt(⌊4a²(b² − w²)/b²⌋))/2⌋`, the new column is `u*(w)` clamped to
+///    `[u, u + 1]`.
+/// 3. **Tail**: if the walk reaches row 0 before column `a` (very flat ellipses, where region
+///    1 stops at `v = 0`), the pixels `(u, 0)` up to `u = a` complete it.
+///
+/// The clamps never bind on ordinary ellipses; they make the walk 8-connected by
+/// construction. Each step moves strictly forward, so no pixel repeats. Degenerate axes
+/// follow from the same walk: `a = 0` is the vertical segment `|v| <= b`, `b = 0` the
+/// horizontal one, and `a = b = 0` one pixel. For `a = b` this is the midpoint circle except
+/// possibly at the octant junction (the region switch is a gradient test, the circle's an
+/// `x <= y` test).
 ///
 /// ```
 /// use scanray_raster::{ellipse_points, Point};

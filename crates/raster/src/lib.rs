@@ -85,9 +85,9 @@ pub use error::RasterError;
 pub use geom::{Point, Rect, MAX_PIXELS};
 pub use line::{line_points, line_points_clipped, LinePoints};
 pub use painter::{fill_bounds, PolygonPainter};
-pub use path::Dash;
+pub use path::dash::Dash;
+pub use path::stroke::{LineCap, LineJoin, Stroke};
 pub use path::{Affine, Path, Polyline, Segment, DEFAULT_TOLERANCE};
-pub use path::{LineCap, LineJoin, Stroke};
 pub use polygon::{
     polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias,
     CoverageRasterizer, CoverageRun, FillRule, RunSink, ScanlineFiller,

@@ -1,17 +1,7 @@
 //! The midpoint line (Bresenham 1965; Shirley et al., *Fundamentals of Computer Graphics*
 //! §3.5 / §8.1.1, "line drawing using implicit line equations"), exact to a written spec, for
-//! every pair of `i32` endpoints, with O(1) clipping.
-//!
-//! # Pixel rule
-//! Let `dx = x1 − x0`, `dy = y1 − y0`. The line is **x-major** when `|dx| >= |dy|`. An x-major
-//! line has exactly one pixel in every column `x` between the endpoints, at the row nearest the
-//! ideal line `y(x) = y0 + (x − x0)·dy/dx`; when the ideal line passes exactly half-way between
-//! two rows, the **smaller** y wins. A y-major line is the same with the axes swapped (one pixel
-//! per row, ties to the smaller x). Equal endpoints give one point. Points come in order from
-//! `p0` to `p1`.
-//!
-//! Invariants (all tested): `Line(P,Q)` and `Line(Q,P)` are the same set; a line has
-//! `max(|dx|,|dy|) + 1` points, includes both endpoints and is 8-connected.
+//! every pair of `i32` endpoints, with O(1) clipping. The pixel rule and its invariants are
+//! stated on [`line_points`].
 //!
 //! # The decision variable, and how it encodes the tie rule
 //! Walk the major axis one step at a time, `i = 0..=A` with `A = |Δmajor|`, `B = |Δminor|`.
@@ -48,7 +38,7 @@
 
 use crate::{Point, Rect};
 
-/// An iterator over the pixels of a midpoint line (see the [module docs](self)).
+/// An iterator over the pixels of a midpoint line (see [`line_points`]).
 ///
 /// A small state machine: current point, the two unit steps, the decision variable and the
 /// remaining count. No allocation.
@@ -252,8 +242,18 @@ fn ceil_div(n: i128, d: i128) -> i128 {
     -((-n).div_euclid(d))
 }
 
-/// The pixels of the midpoint line from `p0` to `p1`, in order (see the [module docs](self)
-/// for the exact rule).
+/// The pixels of the midpoint line from `p0` to `p1`, in order.
+///
+/// # Pixel rule
+/// Let `dx = x1 − x0`, `dy = y1 − y0`. The line is **x-major** when `|dx| >= |dy|`. An x-major
+/// line has exactly one pixel in every column `x` between the endpoints, at the row nearest the
+/// ideal line `y(x) = y0 + (x − x0)·dy/dx`; when the ideal line passes exactly half-way between
+/// two rows, the **smaller** y wins. A y-major line is the same with the axes swapped (one pixel
+/// per row, ties to the smaller x). Equal endpoints give one point. Points come in order from
+/// `p0` to `p1`.
+///
+/// Invariants (all tested): `Line(P,Q)` and `Line(Q,P)` are the same set; a line has
+/// `max(|dx|,|dy|) + 1` points, includes both endpoints and is 8-connected.
 ///
 /// ```
 /// use scanray_raster::{line_points, Point};

@@ -155,7 +155,8 @@ impl RunSink for OpaqueRunStore<'_> {
 const ROW_COPY_MIN_PX: usize = 64;
 
 impl Canvas {
-    /// Fills a polygon (see [`crate::polygon`]) with `color`, clipped to the canvas.
+    /// Fills a polygon (see [`crate::polygon_spans`] and [`crate::polygon_coverage`]) with
+    /// `color`, clipped to the canvas.
     /// For repeated fills, [`PolygonPainter`] reuses its buffers.
     pub fn fill_polygon(
         &mut self,

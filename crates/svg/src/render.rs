@@ -198,7 +198,7 @@ fn children(
 }
 
 /// usvg's path data as a scanray [`Path`] (still in user space).
-pub fn convert_path(data: &usvg::tiny_skia_path::Path) -> Path {
+fn convert_path(data: &usvg::tiny_skia_path::Path) -> Path {
     let mut p = Path::new();
     let v = |q: usvg::tiny_skia_path::Point| [q.x as f64, q.y as f64];
     for seg in data.segments() {

@@ -276,18 +276,22 @@ fn painter_output_equals_per_pixel_mask_blending() {
         }
         assert!(got == want, "{aa:?} {blend:?}");
         if blend == BlendSpace::Srgb {
-            // And in sRGB, the 8-bit per-pixel blend of the original renderer.
-            let mut old = Canvas::new(32, 32).unwrap();
+            // And in sRGB, each pixel's coverage rounded to 8 bits and blended on its own.
+            let mut per_pixel = Canvas::new(32, 32).unwrap();
             for (contours, rule, color) in &layers {
                 let mask = polygon_mask(contours, *rule, clip, aa).unwrap();
                 for (i, &m) in mask.iter().enumerate() {
                     let cov = (m.min(1.0) * 255.0).round() as u8;
                     if cov > 0 {
-                        old.blend_pixel(Point::new(i as i32 % 32, i as i32 / 32), *color, cov);
+                        per_pixel.blend_pixel(
+                            Point::new(i as i32 % 32, i as i32 / 32),
+                            *color,
+                            cov,
+                        );
                     }
                 }
             }
-            assert!(got == old, "{aa:?} vs the per-pixel blend");
+            assert!(got == per_pixel, "{aa:?} vs the per-pixel blend");
         }
     }
 }

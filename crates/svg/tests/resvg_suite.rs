@@ -5,7 +5,9 @@
 //! and in 4×4 supersampling. No test is excluded: the selected tests use only shapes, solid
 //! fills and strokes, opacity, transforms and viewBox, all of which are supported.
 //!
-//! Run with `--nocapture` to see the per-test table.
+//! Run with `--nocapture` to see the per-test table. The table of the docs (exact, 4×4
+//! supersampling and no antialiasing, with the worst test of each):
+//! `cargo test --release -p scanray-svg --test resvg_suite -- --ignored --nocapture`.
 
 mod common;
 
@@ -39,4 +41,24 @@ fn the_comparison_detects_a_wrong_render() {
     let (w, h, reference) = common::decode_png(&png);
     let blank = scanray_raster::Canvas::new(w, h).unwrap();
     assert!(common::fraction_off(&blank, &reference) > 0.2);
+}
+
+/// Prints the per-test table (markdown) in all three antialiasing modes, for the docs.
+#[test]
+#[ignore = "prints the docs table; run with --ignored --nocapture"]
+fn resvg_table() {
+    let rows = common::run_suite(&[Antialias::Exact, Antialias::Supersample(4), Antialias::None]);
+    println!(
+        "Fraction of pixels whose largest channel difference from the reference exceeds \
+         {}/255 (both over white), at the reference size.\n",
+        common::THRESHOLD
+    );
+    print!("{}", common::markdown(&rows, &["exact", "ssaa4", "none"]));
+    let worst = |k: usize| rows.iter().map(|r| r.off[k]).fold(0.0, f64::max) * 100.0;
+    println!(
+        "\nWorst test: exact {:.3}%, ssaa4 {:.3}%, none {:.3}%.",
+        worst(0),
+        worst(1),
+        worst(2)
+    );
 }

@@ -1,18 +1,6 @@
 //! Xiaolin Wu's antialiased line (Wu, "An efficient antialiasing technique", SIGGRAPH
-//! 1991; Foley et al. §3.17 for the intensity-by-distance view).
-//!
-//! # The rule, exactly
-//! Let u be the major axis (x when |Δx| ≥ |Δy|, else y) and v the minor; order the endpoints
-//! so that u0 ≤ u1 and let m = Δv/Δu. For every integer column u whose square
-//! [u−½, u+½] overlaps [u0, u1], with overlap length `w_u` (1 inside the line, Wu's
-//! "x-gap" at the ends), the line's minor coordinate at the column centre is
-//! `v(u) = v0 + (u − u0)·m`, and the two pixels bracketing it get
-//!
-//! `coverage(u, j) = w_u · max(0, 1 − |v(u) − j|)`, for `j = ⌊v(u)⌋` and `⌊v(u)⌋ + 1`,
-//!
-//! a tent filter of the minor-axis distance. Invariants (tested): each column's coverages
-//! sum to `w_u`; their centroid is exactly `v(u)`; swapping the endpoints changes nothing;
-//! a zero-length line draws nothing.
+//! 1991; Foley et al. §3.17 for the intensity-by-distance view). The coverage rule and its
+//! invariants are stated on [`wu_line`].
 //!
 //! `v(u)` is evaluated directly per column (no accumulated 1/m), and only the columns of
 //! the clip are visited, so a line with ±1e9 endpoints costs the clip's width.
@@ -35,6 +23,20 @@ fn check(p: [f64; 2]) -> Result<(), RasterError> {
 
 /// Calls `f(pixel, coverage)` for every pixel of `clip` that the Wu line from `p0` to `p1`
 /// covers with non-zero coverage, column by column along the major axis.
+///
+/// # The rule, exactly
+/// Let u be the major axis (x when |Δx| ≥ |Δy|, else y) and v the minor; order the endpoints
+/// so that u0 ≤ u1 and let m = Δv/Δu. For every integer column u whose square
+/// [u−½, u+½] overlaps [u0, u1], with overlap length `w_u` (1 inside the line, Wu's
+/// "x-gap" at the ends), the line's minor coordinate at the column centre is
+/// `v(u) = v0 + (u − u0)·m`, and the two pixels bracketing it get
+///
+/// `coverage(u, j) = w_u · max(0, 1 − |v(u) − j|)`, for `j = ⌊v(u)⌋` and `⌊v(u)⌋ + 1`,
+///
+/// a tent filter of the minor-axis distance. Invariants (tested): each column's coverages
+/// sum to `w_u`; their centroid is exactly `v(u)`; swapping the endpoints changes nothing;
+/// a zero-length line draws nothing.
+///
 pub fn wu_line(
     p0: [f64; 2],
     p1: [f64; 2],
@@ -95,7 +97,7 @@ pub fn wu_line(
 }
 
 impl Canvas {
-    /// Draws a Wu antialiased line (see [`crate::aa::wu`]) in `color`, blended in `space`.
+    /// Draws a Wu antialiased line (see [`wu_line`]) in `color`, blended in `space`.
     pub fn draw_line_wu(
         &mut self,
         p0: [f64; 2],

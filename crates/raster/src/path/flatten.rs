@@ -214,6 +214,27 @@ fn too_many() -> RasterError {
     ))
 }
 
+impl Path {
+    /// Flattens every subpath into a polyline within `tolerance` of the curves (the
+    /// subdivision counts of this module). Errors for a non-finite coordinate or a tolerance
+    /// that is not a positive finite number.
+    pub fn flatten(&self, tolerance: f64) -> Result<Vec<Polyline>, RasterError> {
+        flatten_path(self, tolerance)
+    }
+
+    /// The contours to *fill*: every subpath flattened and implicitly closed, as the input of
+    /// `polygon_spans` / `polygon_coverage`. Subpaths of fewer than 3 vertices are dropped
+    /// (they enclose no area).
+    pub fn fill_contours(&self, tolerance: f64) -> Result<Vec<Vec<[f64; 2]>>, RasterError> {
+        Ok(self
+            .flatten(tolerance)?
+            .into_iter()
+            .filter(|p| p.points.len() >= 3)
+            .map(|p| p.points)
+            .collect())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

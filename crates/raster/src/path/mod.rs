@@ -28,13 +28,10 @@
 //! - Nothing here panics on NaN/inf: [`Path::flatten`] and the strokers return
 //!   [`RasterError::NonFinite`].
 
-mod dash;
+pub(crate) mod dash;
 mod flatten;
 mod shapes;
-mod stroke;
-
-pub use dash::Dash;
-pub use stroke::{LineCap, LineJoin, Stroke};
+pub(crate) mod stroke;
 
 use crate::RasterError;
 
@@ -222,25 +219,6 @@ impl Path {
         } else {
             Err(RasterError::NonFinite("path coordinate"))
         }
-    }
-
-    /// Flattens every subpath into a polyline within `tolerance` of the curves
-    /// (see [`flatten`]). Errors for a non-finite coordinate or a tolerance that is not a
-    /// positive finite number.
-    pub fn flatten(&self, tolerance: f64) -> Result<Vec<Polyline>, RasterError> {
-        flatten::flatten_path(self, tolerance)
-    }
-
-    /// The contours to *fill*: every subpath flattened and implicitly closed, as the input of
-    /// `polygon_spans` / `polygon_coverage`. Subpaths of fewer than 3 vertices are dropped
-    /// (they enclose no area).
-    pub fn fill_contours(&self, tolerance: f64) -> Result<Vec<Vec<[f64; 2]>>, RasterError> {
-        Ok(self
-            .flatten(tolerance)?
-            .into_iter()
-            .filter(|p| p.points.len() >= 3)
-            .map(|p| p.points)
-            .collect())
     }
 }
 

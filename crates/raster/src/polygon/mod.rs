@@ -1,5 +1,6 @@
 //! Scan-line polygon fill with an exact sampling rule, exact-area coverage, and
-//! supersampling.
+//! supersampling. The sampling rule and the limits on the input are stated on
+//! [`polygon_spans`].
 //!
 //! # The scan-line fill (Shirley et al.; Foley et al.)
 //! The lecture's algorithm (Shirley et al., *Fundamentals of Computer Graphics*, 4th ed.,
@@ -7,7 +8,7 @@
 //! Hughes, *Computer Graphics: Principles and Practice*, 2nd ed., §3.6):
 //! 1. an **edge table** ([`edge_table`]) holds every non-horizontal edge in the bucket of
 //!    the first scanline it covers;
-//! 2. an **active edge list** ([`active_edges`]) is swept down the scanlines: each bucket
+//! 2. an **active edge list** ([`active_edges`]) is swept down the scanlines ([`scanline`]): each bucket
 //!    is merged in when its scanline is reached, the list is kept sorted by the x where
 //!    each edge crosses the scanline, and edges leave after their last scanline;
 //! 3. x is stepped from one scanline to the next by 1/m, here with an **exact integer DDA
@@ -15,28 +16,6 @@
 //!    scanline is the exact one;
 //! 4. between crossings, the [`FillRule`] applied to the running winding decides which
 //!    runs are inside.
-//!
-//! # The sampling rule, exactly
-//! - Every vertex is snapped to the 1/256-pixel grid: `round(v·256)`, ties away from zero
-//!   (`f64::round`).
-//! - An edge (a, b) covers scanline y (an integer, a row of pixel centres) when
-//!   `min(a.y, b.y) <= y < max(a.y, b.y)`; there it crosses at `x_e`, exact on the snapped
-//!   vertices. Its winding is +1 if `b.y > a.y`, else −1. Horizontal edges cover nothing.
-//! - Pixel (x, y) is inside when, over the covering edges with `x_e <= x`, the count is
-//!   odd ([`FillRule::EvenOdd`]) or the winding sum is non-zero ([`FillRule::NonZero`]).
-//! - Spans are the maximal runs of inside pixels within the clip, sorted by y then x.
-//!
-//! This is the top-left rule of GPU rasterisation and the lecture's "preprocessing the
-//! edges" (shorten each edge by its last scanline) made exact. Because both half-open
-//! tests are taken on the same exact numbers, polygons that tile a region fill each of its
-//! pixels exactly once: a shared edge is "≤" for one side and ">" for the other.
-//!
-//! # Limits
-//! NaN or ∞ gives [`RasterError::NonFinite`]; a coordinate beyond ±2^40 px gives
-//! [`RasterError::OutOfRange`]. Coordinates of ±1e9 are cheap: edges are clipped to the
-//! clip's rows before any work, an edge wholly left of the clip becomes a vertical edge at
-//! its left side, one wholly right of it is dropped, and all products are formed in `i128`.
-//! Contours with fewer than 3 vertices, and zero-area polygons, give nothing.
 //!
 //! # Antialiasing
 //! [`Antialias::Supersample`] samples n×n points per pixel through the same exact sampler
@@ -58,7 +37,29 @@ use crate::geom::MAX_PIXELS;
 use crate::{RasterError, Rect, Span};
 
 /// The spans of a polygon (one or more closed contours) inside `clip`, by the exact
-/// sampling rule of this module, sorted by y then x.
+/// sampling rule below, sorted by y then x.
+///
+/// # The sampling rule, exactly
+/// - Every vertex is snapped to the 1/256-pixel grid: `round(v·256)`, ties away from zero
+///   (`f64::round`).
+/// - An edge (a, b) covers scanline y (an integer, a row of pixel centres) when
+///   `min(a.y, b.y) <= y < max(a.y, b.y)`; there it crosses at `x_e`, exact on the snapped
+///   vertices. Its winding is +1 if `b.y > a.y`, else −1. Horizontal edges cover nothing.
+/// - Pixel (x, y) is inside when, over the covering edges with `x_e <= x`, the count is
+///   odd ([`FillRule::EvenOdd`]) or the winding sum is non-zero ([`FillRule::NonZero`]).
+/// - Spans are the maximal runs of inside pixels within the clip, sorted by y then x.
+///
+/// This is the top-left rule of GPU rasterisation and the lecture's "preprocessing the
+/// edges" (shorten each edge by its last scanline) made exact. Because both half-open
+/// tests are taken on the same exact numbers, polygons that tile a region fill each of its
+/// pixels exactly once: a shared edge is "≤" for one side and ">" for the other.
+///
+/// # Limits
+/// NaN or ∞ gives [`RasterError::NonFinite`]; a coordinate beyond ±2^40 px gives
+/// [`RasterError::OutOfRange`]. Coordinates of ±1e9 are cheap: edges are clipped to the
+/// clip's rows before any work, an edge wholly left of the clip becomes a vertical edge at
+/// its left side, one wholly right of it is dropped, and all products are formed in `i128`.
+/// Contours with fewer than 3 vertices, and zero-area polygons, give nothing.
 ///
 /// ```
 /// use scanray_raster::{polygon_spans, FillRule, Rect, Span};
@@ -79,8 +80,11 @@ pub fn polygon_spans(
 }
 
 /// The exact area coverage of every pixel of `clip`, row-major: the fraction of the pixel
-/// square `[x−½, x+½] × [y−½, y+½]` inside the (snapped) polygon under `rule`. See
-/// [`coverage`] for the method and its exactness guarantee.
+/// square `[x−½, x+½] × [y−½, y+½]` inside the (snapped) polygon under `rule`, whatever
+/// the overlaps and self-intersections (the fill rule is applied before the areas are
+/// accumulated). Vertices are snapped as for [`polygon_spans`]; the only error is `f64`
+/// rounding of the crossings, far below 1/1024 for coordinates up to 2^40 px, and the
+/// coverages of polygons that share an edge sum to 1 along it.
 ///
 /// ```
 /// use scanray_raster::{polygon_coverage, FillRule, Rect};

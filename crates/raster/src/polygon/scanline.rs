@@ -52,7 +52,7 @@ impl ScanlineFiller {
     }
 
     /// Calls `emit` with every span of the polygon inside `clip`, sorted by y then x.
-    /// The sampling rule is documented in [`crate::polygon`].
+    /// The sampling rule is that of [`crate::polygon_spans`].
     pub fn for_each_span(
         &mut self,
         contours: &[Vec<[f64; 2]>],

@@ -1,7 +1,6 @@
-//! The resvg-suite comparison, shared by `tests/resvg_suite.rs` and
-//! `examples/resvg_table.rs`: render each test at its reference PNG's size, composite both
-//! over white, and count the pixels whose largest channel difference exceeds 8/255.
-#![allow(dead_code)]
+//! The resvg-suite comparison of `tests/resvg_suite.rs`: render each test at its reference
+//! PNG's size, composite both over white, and count the pixels whose largest channel
+//! difference exceeds 8/255.
 
 use scanray_raster::{Antialias, Canvas};
 use scanray_svg::{render_svg, SvgOptions};

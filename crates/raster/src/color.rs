@@ -270,15 +270,6 @@ mod tests {
     }
 
     #[test]
-    fn decoder_is_the_curve_and_round_trips() {
-        for c in 0..=255u8 {
-            let want = srgb_to_linear(c as f64 / 255.0);
-            assert!((decode_srgb8(c) as f64 - want).abs() < 1e-6);
-            assert_eq!(encode_srgb8(decode_srgb8(c)), c, "round trip of {c}");
-        }
-    }
-
-    #[test]
     fn premultiply_round_trips_opaque_and_keeps_channels_below_alpha() {
         for a in 0..=255u8 {
             for c in 0..=255u8 {

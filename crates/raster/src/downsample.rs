@@ -142,3 +142,34 @@ fn tent_weights(src_len: u32, k: u32) -> Vec<Vec<(usize, f32)>> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Point;
+
+    /// A uniform canvas reduces to the same colour under both filters, for every factor
+    /// that divides it, and a factor that does not divide it is refused.
+    #[test]
+    fn uniform_blocks_give_back_their_colour() {
+        for color in [
+            Rgba8::rgb(10, 200, 77),
+            Rgba8::new(255, 128, 3, 90),
+            Rgba8::TRANSPARENT,
+        ] {
+            let big = Canvas::filled(12, 6, color).unwrap();
+            let want = big.pixel_premultiplied(Point::new(0, 0)).unwrap();
+            for k in [1, 2, 3, 6] {
+                for filter in [DownsampleFilter::Box, DownsampleFilter::Tent] {
+                    let small = big.downsample(k, filter).unwrap();
+                    assert_eq!((small.width(), small.height()), (12 / k, 6 / k));
+                    for px in small.data().chunks_exact(4) {
+                        assert_eq!(px, want, "{color:?} k {k} {filter:?}");
+                    }
+                }
+            }
+            assert!(big.downsample(4, DownsampleFilter::Box).is_err());
+            assert!(big.downsample(0, DownsampleFilter::Tent).is_err());
+        }
+    }
+}

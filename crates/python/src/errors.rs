@@ -1,0 +1,19 @@
+//! Mapping of the library's errors to Python exceptions.
+//!
+//! Rule: invalid values (NaN, out of range, a malformed scene or SVG) raise `ValueError`,
+//! wrong types or array layouts raise `TypeError`, files that cannot be read or written
+//! raise `OSError`. The message is the library's own one-line `Display` text, so Python
+//! users see what the CLI prints.
+
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+/// Nothing to register yet: the exceptions are Python's built-in ones.
+pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+    Ok(())
+}
+
+/// A `ValueError` with `msg`.
+pub fn value(msg: impl Into<String>) -> PyErr {
+    PyValueError::new_err(msg.into())
+}

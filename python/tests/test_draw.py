@@ -46,7 +46,7 @@ def test_line_is_symmetric_and_clips():
         a = set(zip(*draw.line(r0, c0, r1, c1)))
         b = set(zip(*draw.line(r1, c1, r0, c0)))
         assert a == b
-        clipped = set(zip(*draw.line(r0, c0, r1, c1, shape=(30, 40))))
+        clipped = set(zip(*draw.line_clipped(r0, c0, r1, c1, shape=(30, 40))))
         assert clipped == {(r, c) for r, c in a if 0 <= r < 30 and 0 <= c < 40}
 
 

@@ -1,26 +1,67 @@
 //! `scanray.draw` kernels: scanray's exact scan converters behind skimage.draw's calling
-//! conventions (row/column order, `rr, cc` index arrays of dtype intp).
+//! conventions (row/column order, `rr, cc` index arrays of dtype intp, `(rr, cc, val)` for
+//! antialiased shapes, `shape` clipping).
 //!
-//! Every kernel takes coordinates as given by Python (integers or floats), converts them
-//! with the same checks everywhere ([`to_i32`]), runs the scanray algorithm with the GIL
-//! released and returns numpy arrays. Clipping to `shape` uses the algorithms' clipped
-//! forms, so a huge shape outside the image costs only its visible part.
+//! - Lines, circles, disks, axis-aligned ellipse outlines and polygons are the raster
+//!   crate's algorithms (midpoint line, midpoint circle, disk spans, two-region midpoint
+//!   ellipse, exact scan-line polygon fill, exact-area coverage, Wu lines); their pixel
+//!   rules are the crate's, e.g. `Line(P,Q) = Line(Q,P)` and every circle pixel once.
+//! - Shapes the raster crate has no algorithm for are implemented here: Andres' circle,
+//!   the antialiased circle (Wu's tent filter on the exact arc), filled ellipses with
+//!   rotation (the pixel-centre test `d < 1`), and curves (rotated ellipse outlines,
+//!   rational quadratic Béziers) as chains of midpoint lines between the curve's samples
+//!   rounded to pixel centres.
+//!
+//! Invariants: no kernel panics on user input (coordinates outside `i32` and non-finite
+//! values are `ValueError`s), clipping to `shape` costs the visible part for lines and
+//! circles, and the GIL is released while pixels are produced.
 
 use crate::errors;
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
-use scanray::raster::{line_points, line_points_clipped, Point, Rect};
+use scanray::raster::{
+    circle_points, circle_points_clipped, disk_spans, disk_spans_clipped, ellipse_points,
+    line_points, line_points_clipped, polygon_coverage, polygon_spans, wu_line, FillRule, Point,
+    Rect,
+};
 
 /// Row and column index arrays.
 type Rc<'py> = (Bound<'py, PyArray1<isize>>, Bound<'py, PyArray1<isize>>);
+/// Row and column index arrays with values.
+type Rcv<'py> = (
+    Bound<'py, PyArray1<isize>>,
+    Bound<'py, PyArray1<isize>>,
+    Bound<'py, PyArray1<f64>>,
+);
+
+/// The whole `i32` plane, for unclipped calls.
+const PLANE: Rect = Rect::new(i32::MIN, i32::MIN, i32::MAX, i32::MAX);
 
 /// A coordinate as `i32`, with the error message naming it.
 pub fn to_i32(v: i64, what: &str) -> PyResult<i32> {
     i32::try_from(v).map_err(|_| errors::value(format!("{what} {v} is outside the i32 range")))
 }
 
+/// A non-negative radius as `u32`.
+fn to_radius(v: i64, what: &str) -> PyResult<u32> {
+    u32::try_from(v).map_err(|_| {
+        errors::value(format!(
+            "{what} {v} must be a non-negative integer below 2^32"
+        ))
+    })
+}
+
+/// A finite float.
+fn finite(v: f64, what: &str) -> PyResult<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(errors::value(format!("{what} is NaN or infinite")))
+    }
+}
+
 /// The clip rect of an optional `(rows, cols)` shape.
-fn clip_of(shape: Option<(i64, i64)>) -> PyResult<Option<Rect>> {
+pub fn clip_of(shape: Option<(i64, i64)>) -> PyResult<Option<Rect>> {
     match shape {
         None => Ok(None),
         Some((h, w)) => {
@@ -36,24 +77,55 @@ fn clip_of(shape: Option<(i64, i64)>) -> PyResult<Option<Rect>> {
     }
 }
 
-/// Collects row and column vectors with the GIL released.
-fn collect_rc<'py>(
-    py: Python<'py>,
-    f: impl FnOnce() -> (Vec<isize>, Vec<isize>) + Send,
-) -> Rc<'py> {
-    let (rr, cc) = py.allow_threads(f);
-    (rr.into_pyarray(py), cc.into_pyarray(py))
+/// Parses a fill rule name.
+pub fn fill_rule(rule: &str) -> PyResult<FillRule> {
+    match rule {
+        "nonzero" => Ok(FillRule::NonZero),
+        "evenodd" => Ok(FillRule::EvenOdd),
+        other => Err(errors::value(format!(
+            "fill rule {other:?} is not \"nonzero\" or \"evenodd\""
+        ))),
+    }
 }
 
-fn split(pts: impl Iterator<Item = Point>) -> (Vec<isize>, Vec<isize>) {
-    let (lo, _) = pts.size_hint();
-    let mut rr = Vec::with_capacity(lo);
-    let mut cc = Vec::with_capacity(lo);
-    for p in pts {
-        rr.push(p.y as isize);
-        cc.push(p.x as isize);
+/// Points (x = column, y = row) as row and column vectors.
+#[derive(Default)]
+struct RcBuf {
+    rr: Vec<isize>,
+    cc: Vec<isize>,
+}
+
+impl RcBuf {
+    #[inline]
+    fn push(&mut self, p: Point) {
+        self.rr.push(p.y as isize);
+        self.cc.push(p.x as isize);
     }
-    (rr, cc)
+    fn extend(&mut self, pts: impl Iterator<Item = Point>) {
+        let (lo, _) = pts.size_hint();
+        self.rr.reserve(lo);
+        self.cc.reserve(lo);
+        for p in pts {
+            self.push(p);
+        }
+    }
+    fn into_py(self, py: Python<'_>) -> Rc<'_> {
+        (self.rr.into_pyarray(py), self.cc.into_pyarray(py))
+    }
+}
+
+/// Runs `f` with the GIL released and returns its points as `(rr, cc)`.
+fn points<'py>(py: Python<'py>, f: impl FnOnce(&mut RcBuf) + Send) -> Rc<'py> {
+    let buf = py.allow_threads(|| {
+        let mut b = RcBuf::default();
+        f(&mut b);
+        b
+    });
+    buf.into_py(py)
+}
+
+fn pt(r: i64, c: i64) -> PyResult<Point> {
+    Ok(Point::new(to_i32(c, "column")?, to_i32(r, "row")?))
 }
 
 /// The midpoint line from (r0, c0) to (r1, c1), optionally clipped to `shape`.
@@ -67,17 +139,583 @@ fn line<'py>(
     c1: i64,
     shape: Option<(i64, i64)>,
 ) -> PyResult<Rc<'py>> {
-    let p0 = Point::new(to_i32(c0, "c0")?, to_i32(r0, "r0")?);
-    let p1 = Point::new(to_i32(c1, "c1")?, to_i32(r1, "r1")?);
-    let clip = clip_of(shape)?;
-    Ok(collect_rc(py, move || match clip {
-        None => split(line_points(p0, p1)),
-        Some(c) => split(line_points_clipped(p0, p1, c)),
+    let (p0, p1) = (pt(r0, c0)?, pt(r1, c1)?);
+    let clip = clip_of(shape)?.unwrap_or(PLANE);
+    Ok(points(py, move |b| {
+        b.extend(line_points_clipped(p0, p1, clip))
     }))
+}
+
+/// Midpoint lines through consecutive vertices (rows, cols), the shared vertex of two
+/// consecutive segments emitted once; `closed` adds the segment back to the first vertex.
+#[pyfunction]
+#[pyo3(signature = (rows, cols, closed, shape=None))]
+fn polyline<'py>(
+    py: Python<'py>,
+    rows: Vec<i64>,
+    cols: Vec<i64>,
+    closed: bool,
+    shape: Option<(i64, i64)>,
+) -> PyResult<Rc<'py>> {
+    if rows.len() != cols.len() {
+        return Err(errors::value(format!(
+            "{} rows and {} columns: vertex arrays must have the same length",
+            rows.len(),
+            cols.len()
+        )));
+    }
+    let mut verts = rows
+        .iter()
+        .zip(&cols)
+        .map(|(&r, &c)| pt(r, c))
+        .collect::<PyResult<Vec<Point>>>()?;
+    if closed && verts.len() > 1 && verts.first() != verts.last() {
+        verts.push(verts[0]);
+    }
+    let clip = clip_of(shape)?.unwrap_or(PLANE);
+    Ok(points(py, move |b| chain(&verts, clip, b)))
+}
+
+/// Midpoint lines through `verts`, each shared vertex once.
+fn chain(verts: &[Point], clip: Rect, b: &mut RcBuf) {
+    match verts {
+        [] => {}
+        [p] => {
+            if clip.contains(*p) {
+                b.push(*p)
+            }
+        }
+        _ => {
+            for (i, w) in verts.windows(2).enumerate() {
+                let skip_first = i > 0;
+                for (k, p) in line_points(w[0], w[1]).enumerate() {
+                    if (k > 0 || !skip_first) && clip.contains(p) {
+                        b.push(p);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Wu's antialiased line through pixel centres (r0, c0) and (r1, c1): every column of the
+/// major axis from the start to the end gets total coverage 1.
+#[pyfunction]
+#[pyo3(signature = (r0, c0, r1, c1, shape=None))]
+fn line_aa<'py>(
+    py: Python<'py>,
+    r0: i64,
+    c0: i64,
+    r1: i64,
+    c1: i64,
+    shape: Option<(i64, i64)>,
+) -> PyResult<Rcv<'py>> {
+    let (p0, p1) = (pt(r0, c0)?, pt(r1, c1)?);
+    let clip = clip_of(shape)?.unwrap_or(PLANE);
+    let (mut a, mut b) = ([p0.x as f64, p0.y as f64], [p1.x as f64, p1.y as f64]);
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let major = dx.abs().max(dy.abs());
+    if major == 0.0 {
+        let mut buf = RcBuf::default();
+        let mut val = Vec::new();
+        if clip.contains(p0) {
+            buf.push(p0);
+            val.push(1.0);
+        }
+        let (rr, cc) = buf.into_py(py);
+        return Ok((rr, cc, val.into_pyarray(py)));
+    }
+    // Extending the segment by half a pixel along the major axis at both ends makes the
+    // end columns whole (Wu's end "gap" is then 1), without moving the line.
+    let (ex, ey) = (0.5 * dx / major, 0.5 * dy / major);
+    a = [a[0] - ex, a[1] - ey];
+    b = [b[0] + ex, b[1] + ey];
+    let (buf, val) = py
+        .allow_threads(move || {
+            let mut buf = RcBuf::default();
+            let mut val = Vec::new();
+            let r = wu_line(a, b, clip, |p, c| {
+                buf.push(p);
+                val.push(c as f64);
+            });
+            r.map(|_| (buf, val))
+        })
+        .map_err(errors::raster)?;
+    let (rr, cc) = buf.into_py(py);
+    Ok((rr, cc, val.into_pyarray(py)))
+}
+
+/// Contour and clip of a polygon given as row and column arrays.
+fn polygon_input(
+    r: &PyReadonlyArray1<'_, f64>,
+    c: &PyReadonlyArray1<'_, f64>,
+) -> PyResult<Vec<Vec<[f64; 2]>>> {
+    let (r, c) = (r.as_array(), c.as_array());
+    if r.len() != c.len() {
+        return Err(errors::value(format!(
+            "{} rows and {} columns: vertex arrays must have the same length",
+            r.len(),
+            c.len()
+        )));
+    }
+    let contour: Vec<[f64; 2]> = r.iter().zip(c.iter()).map(|(&y, &x)| [x, y]).collect();
+    Ok(vec![contour])
+}
+
+/// The pixels of `clip` whose centres lie in a polygon under the exact sampling rule,
+/// row by row.
+#[pyfunction]
+#[pyo3(signature = (r, c, shape=None, rule="nonzero"))]
+fn polygon<'py>(
+    py: Python<'py>,
+    r: PyReadonlyArray1<'py, f64>,
+    c: PyReadonlyArray1<'py, f64>,
+    shape: Option<(i64, i64)>,
+    rule: &str,
+) -> PyResult<Rc<'py>> {
+    let contours = polygon_input(&r, &c)?;
+    let rule = fill_rule(rule)?;
+    let clip = match clip_of(shape)? {
+        Some(c) => c,
+        None => bounding_clip(&contours[0]),
+    };
+    let spans = py
+        .allow_threads(|| polygon_spans(&contours, rule, clip))
+        .map_err(errors::raster)?;
+    Ok(points(py, move |b| {
+        let n: usize = spans.iter().map(|s| (s.x1 - s.x0) as usize).sum();
+        b.rr.reserve(n);
+        b.cc.reserve(n);
+        for s in &spans {
+            for x in s.x0..s.x1 {
+                b.rr.push(s.y as isize);
+                b.cc.push(x as isize);
+            }
+        }
+    }))
+}
+
+/// The pixel box around finite vertices (empty when there are none); non-finite vertices
+/// are left to the fill, which reports them.
+fn bounding_clip(contour: &[[f64; 2]]) -> Rect {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for p in contour
+        .iter()
+        .filter(|p| p[0].is_finite() && p[1].is_finite())
+    {
+        x0 = x0.min(p[0]);
+        y0 = y0.min(p[1]);
+        x1 = x1.max(p[0]);
+        y1 = y1.max(p[1]);
+    }
+    if x0 > x1 {
+        return Rect::new(0, 0, 0, 0);
+    }
+    let lim = |v: f64| v.clamp(i32::MIN as f64, i32::MAX as f64) as i32;
+    Rect::new(
+        lim(x0.floor()),
+        lim(y0.floor()),
+        lim(x1.ceil() + 1.0),
+        lim(y1.ceil() + 1.0),
+    )
+}
+
+/// Exact area coverage of every pixel of an image of `shape`, as float64 (H, W).
+#[pyfunction]
+#[pyo3(signature = (r, c, shape, rule="nonzero"))]
+fn polygon_coverage_<'py>(
+    py: Python<'py>,
+    r: PyReadonlyArray1<'py, f64>,
+    c: PyReadonlyArray1<'py, f64>,
+    shape: (i64, i64),
+    rule: &str,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let contours = polygon_input(&r, &c)?;
+    let rule = fill_rule(rule)?;
+    let clip = clip_of(Some(shape))?.unwrap_or(PLANE);
+    let (h, w) = (clip.height() as usize, clip.width() as usize);
+    let cov = py
+        .allow_threads(|| polygon_coverage(&contours, rule, clip))
+        .map_err(errors::raster)?;
+    let out: Vec<f64> = cov.into_iter().map(f64::from).collect();
+    numpy::ndarray::Array2::from_shape_vec((h, w), out)
+        .map(|a| a.into_pyarray(py))
+        .map_err(|e| errors::value(e.to_string()))
+}
+
+/// The midpoint circle (`andres = false`) or Andres' circle, every pixel once.
+#[pyfunction]
+#[pyo3(signature = (r, c, radius, andres=false, shape=None))]
+fn circle_perimeter<'py>(
+    py: Python<'py>,
+    r: i64,
+    c: i64,
+    radius: i64,
+    andres: bool,
+    shape: Option<(i64, i64)>,
+) -> PyResult<Rc<'py>> {
+    let center = pt(r, c)?;
+    let radius = to_radius(radius, "radius")?;
+    let clip = clip_of(shape)?;
+    if andres {
+        let clip = clip.unwrap_or(PLANE);
+        return Ok(points(py, move |b| andres_circle(center, radius, clip, b)));
+    }
+    Ok(points(py, move |b| match clip {
+        None => b.extend(circle_points(center, radius)),
+        Some(clip) => b.extend(circle_points_clipped(center, radius, clip)),
+    }))
+}
+
+/// Andres' arithmetic circle (Andres 1994, "Discrete circles, rings and spheres"): the
+/// incremental walk of the first octant from (0, r) with d = r − 1, mirrored eight ways,
+/// each pixel once.
+fn andres_circle(center: Point, radius: u32, clip: Rect, b: &mut RcBuf) {
+    let r = radius as i64;
+    let (cx, cy) = (center.x as i64, center.y as i64);
+    let mut emit = |dx: i64, dy: i64| {
+        let (x, y) = (cx + dx, cy + dy);
+        if x >= clip.x0 as i64 && x < clip.x1 as i64 && y >= clip.y0 as i64 && y < clip.y1 as i64 {
+            b.push(Point::new(x as i32, y as i32));
+        }
+    };
+    let (mut x, mut y, mut d) = (0i64, r, r - 1);
+    while y >= x {
+        octants(x, y, &mut emit);
+        if d >= 2 * x {
+            d -= 2 * x + 1;
+            x += 1;
+        } else if d < 2 * (r - y) {
+            d += 2 * y - 1;
+            y -= 1;
+        } else {
+            d += 2 * (y - x - 1);
+            y -= 1;
+            x += 1;
+        }
+    }
+}
+
+/// The distinct images of the octant offset (x, y), 0 <= x <= y, under the eight
+/// symmetries of the square grid.
+fn octants(x: i64, y: i64, emit: &mut impl FnMut(i64, i64)) {
+    let mut imgs: [(i64, i64); 8] = [
+        (x, y),
+        (-x, y),
+        (x, -y),
+        (-x, -y),
+        (y, x),
+        (-y, x),
+        (y, -x),
+        (-y, -x),
+    ];
+    imgs.sort_unstable();
+    let mut last = None;
+    for p in imgs {
+        if last != Some(p) {
+            emit(p.0, p.1);
+            last = Some(p);
+        }
+    }
+}
+
+/// The antialiased circle: for every column offset x of the first octant the exact arc
+/// height v = √(r² − x²) is shared between the two pixels bracketing it by the tent filter
+/// `1 − |v − j|` (Wu 1991's circle), mirrored eight ways; each pixel once (where two
+/// octant images meet, the larger coverage).
+#[pyfunction]
+#[pyo3(signature = (r, c, radius, shape=None))]
+fn circle_perimeter_aa<'py>(
+    py: Python<'py>,
+    r: i64,
+    c: i64,
+    radius: i64,
+    shape: Option<(i64, i64)>,
+) -> PyResult<Rcv<'py>> {
+    let center = pt(r, c)?;
+    let radius = to_radius(radius, "radius")?;
+    let clip = clip_of(shape)?.unwrap_or(PLANE);
+    let (buf, val) = py.allow_threads(move || aa_circle(center, radius, clip));
+    let (rr, cc) = buf.into_py(py);
+    Ok((rr, cc, val.into_pyarray(py)))
+}
+
+fn aa_circle(center: Point, radius: u32, clip: Rect) -> (RcBuf, Vec<f64>) {
+    let r = radius as i64;
+    let rf = radius as f64;
+    // Octant samples (x, j, coverage) with 0 <= x, then mirrored; a map keeps the larger
+    // coverage where images coincide.
+    let mut octant: Vec<(i64, i64, f64)> = vec![(0, r, 1.0)];
+    let mut x = 0i64;
+    let mut y = r;
+    while y > x + 1 {
+        x += 1;
+        let v = (rf * rf - (x * x) as f64).sqrt();
+        let up = v.ceil();
+        let frac = up - v;
+        y = up as i64;
+        octant.push((x, y, 1.0 - frac));
+        octant.push((x, y - 1, frac));
+    }
+    let mut cells: Vec<((i64, i64), f64)> = Vec::with_capacity(octant.len() * 8);
+    for &(a, b, w) in &octant {
+        if w <= 0.0 {
+            continue;
+        }
+        for (dx, dy) in [
+            (a, b),
+            (-a, b),
+            (a, -b),
+            (-a, -b),
+            (b, a),
+            (-b, a),
+            (b, -a),
+            (-b, -a),
+        ] {
+            cells.push(((center.y as i64 + dy, center.x as i64 + dx), w));
+        }
+    }
+    cells.sort_by(|p, q| p.0.cmp(&q.0).then(q.1.total_cmp(&p.1)));
+    cells.dedup_by(|later, first| later.0 == first.0);
+    let mut buf = RcBuf::default();
+    let mut val = Vec::with_capacity(cells.len());
+    for ((row, col), w) in cells {
+        if col >= clip.x0 as i64
+            && col < clip.x1 as i64
+            && row >= clip.y0 as i64
+            && row < clip.y1 as i64
+        {
+            buf.push(Point::new(col as i32, row as i32));
+            val.push(w);
+        }
+    }
+    (buf, val)
+}
+
+/// The filled midpoint disk (spans between the outline pixels of `circle_perimeter`).
+#[pyfunction]
+#[pyo3(signature = (r, c, radius, shape=None))]
+fn disk_spans_<'py>(
+    py: Python<'py>,
+    r: i64,
+    c: i64,
+    radius: i64,
+    shape: Option<(i64, i64)>,
+) -> PyResult<Rc<'py>> {
+    let center = pt(r, c)?;
+    let radius = to_radius(radius, "radius")?;
+    let clip = clip_of(shape)?;
+    Ok(points(py, move |b| {
+        let mut put = |s: scanray::raster::Span| {
+            for x in s.x0..s.x1 {
+                b.rr.push(s.y as isize);
+                b.cc.push(x as isize);
+            }
+        };
+        match clip {
+            None => disk_spans(center, radius).for_each(&mut put),
+            Some(clip) => disk_spans_clipped(center, radius, clip).for_each(&mut put),
+        }
+    }))
+}
+
+/// The filled ellipse: pixel centres (i, j) with
+/// `((i−r)cos α + (j−c)sin α)²/r_radius² + ((i−r)sin α − (j−c)cos α)²/c_radius² < 1`,
+/// over the bounding box of the rotated ellipse (clipped to `shape`).
+#[pyfunction]
+#[pyo3(signature = (r, c, r_radius, c_radius, shape=None, rotation=0.0))]
+fn ellipse<'py>(
+    py: Python<'py>,
+    r: f64,
+    c: f64,
+    r_radius: f64,
+    c_radius: f64,
+    shape: Option<(i64, i64)>,
+    rotation: f64,
+) -> PyResult<Rc<'py>> {
+    let (r, c) = (finite(r, "row")?, finite(c, "column")?);
+    let (rr_, cr_) = (finite(r_radius, "r_radius")?, finite(c_radius, "c_radius")?);
+    let rot = finite(rotation, "rotation")?.rem_euclid(std::f64::consts::PI);
+    let (s, co) = rot.sin_cos();
+    let rr_rot = (rr_ * co).abs() + cr_ * s;
+    let cr_rot = rr_ * s + (cr_ * co).abs();
+    let lim = |v: f64| v.clamp(-(1i64 << 40) as f64, (1i64 << 40) as f64) as i64;
+    let (mut r0, mut c0) = (lim((r - rr_rot).ceil()), lim((c - cr_rot).ceil()));
+    let (mut r1, mut c1) = (lim((r + rr_rot).floor()), lim((c + cr_rot).floor()));
+    if let Some(clip) = clip_of(shape)? {
+        r0 = r0.max(0);
+        c0 = c0.max(0);
+        r1 = r1.min(clip.y1 as i64 - 1);
+        c1 = c1.min(clip.x1 as i64 - 1);
+    }
+    let area = (r1 - r0 + 1).max(0) as u128 * (c1 - c0 + 1).max(0) as u128;
+    if area > 1 << 30 {
+        return Err(errors::value(format!(
+            "ellipse bounding box of {area} pixels is too large; pass shape= to clip it"
+        )));
+    }
+    to_i32(r0, "row")?;
+    to_i32(r1, "row")?;
+    to_i32(c0, "column")?;
+    to_i32(c1, "column")?;
+    Ok(points(py, move |b| {
+        for i in r0..=r1 {
+            let dr = i as f64 - r;
+            for j in c0..=c1 {
+                let dc = j as f64 - c;
+                let u = (dr * co + dc * s) / rr_;
+                let v = (dr * s - dc * co) / cr_;
+                if u * u + v * v < 1.0 {
+                    b.rr.push(i as isize);
+                    b.cc.push(j as isize);
+                }
+            }
+        }
+    }))
+}
+
+/// The outline of an ellipse with integer semi-axes: the two-region midpoint ellipse for
+/// `orientation == 0`, else the rotated ellipse as a curve ([`curve`]).
+#[pyfunction]
+#[pyo3(signature = (r, c, r_radius, c_radius, orientation=0.0, shape=None))]
+fn ellipse_perimeter<'py>(
+    py: Python<'py>,
+    r: i64,
+    c: i64,
+    r_radius: i64,
+    c_radius: i64,
+    orientation: f64,
+    shape: Option<(i64, i64)>,
+) -> PyResult<Rc<'py>> {
+    let center = pt(r, c)?;
+    let a = to_radius(c_radius, "c_radius")?;
+    let bb = to_radius(r_radius, "r_radius")?;
+    let orientation = finite(orientation, "orientation")?;
+    let clip = clip_of(shape)?.unwrap_or(PLANE);
+    if orientation == 0.0 {
+        let pts = ellipse_points(center, a, bb).map_err(errors::raster)?;
+        return Ok(points(py, move |b| {
+            b.extend(pts.filter(|p| clip.contains(*p)))
+        }));
+    }
+    if a.max(bb) > 1 << 20 {
+        return Err(errors::value(
+            "rotated ellipse semi-axes must be at most 2^20",
+        ));
+    }
+    let (s, co) = orientation.sin_cos();
+    let (ra, rb) = (bb as f64, a as f64);
+    let (cr, cc) = (center.y as f64, center.x as f64);
+    // skimage's orientation: angle of the row axis, counter-clockwise seen on the image.
+    let f = move |t: f64| {
+        let (u, v) = (ra * t.cos(), rb * t.sin());
+        [cr + u * co - v * s, cc - u * s - v * co]
+    };
+    let n = ((a.max(bb) as f64) * 8.0).max(16.0) as usize;
+    Ok(points(py, move |b| {
+        curve(f, 0.0, std::f64::consts::TAU, n, true, clip, b)
+    }))
+}
+
+/// A curve `f(t)` (row, column) for t in [t0, t1] sampled at `n + 1` evenly spaced
+/// parameters, each sample rounded to the nearest pixel centre (half away from zero), and
+/// consecutive distinct pixels joined by midpoint lines (so the chain is 8-connected).
+fn curve(
+    f: impl Fn(f64) -> [f64; 2],
+    t0: f64,
+    t1: f64,
+    n: usize,
+    closed: bool,
+    clip: Rect,
+    b: &mut RcBuf,
+) {
+    let mut verts: Vec<Point> = Vec::with_capacity(n + 1);
+    for k in 0..=n {
+        let t = if k == n {
+            t1
+        } else {
+            t0 + (t1 - t0) * k as f64 / n as f64
+        };
+        let p = f(t);
+        let q = Point::new(p[1].round() as i32, p[0].round() as i32);
+        if verts.last() != Some(&q) {
+            verts.push(q);
+        }
+    }
+    if closed && verts.len() > 1 && verts.first() == verts.last() {
+        // The chain closes on its first pixel: emit it once.
+        verts.pop();
+        let first = verts[0];
+        chain(&verts, clip, b);
+        if verts.len() > 1 {
+            let last = *verts.last().unwrap_or(&first);
+            for (k, p) in line_points(last, first).enumerate() {
+                if k > 0 && p != first && clip.contains(p) {
+                    b.push(p);
+                }
+            }
+        }
+        return;
+    }
+    chain(&verts, clip, b);
+}
+
+/// The rational quadratic Bézier curve with control points (r0, c0), (r1, c1), (r2, c2)
+/// and middle weight `weight`, as a curve ([`curve`]).
+#[pyfunction]
+#[pyo3(signature = (r0, c0, r1, c1, r2, c2, weight, shape=None))]
+#[allow(clippy::too_many_arguments)]
+fn bezier_curve<'py>(
+    py: Python<'py>,
+    r0: i64,
+    c0: i64,
+    r1: i64,
+    c1: i64,
+    r2: i64,
+    c2: i64,
+    weight: f64,
+    shape: Option<(i64, i64)>,
+) -> PyResult<Rc<'py>> {
+    let w = finite(weight, "weight")?;
+    if w < 0.0 {
+        return Err(errors::value(format!("weight {w} must be non-negative")));
+    }
+    let p = [pt(r0, c0)?, pt(r1, c1)?, pt(r2, c2)?];
+    let clip = clip_of(shape)?.unwrap_or(PLANE);
+    let q = p.map(|p| [p.y as f64, p.x as f64]);
+    let len = (q[0][0] - q[1][0]).abs()
+        + (q[0][1] - q[1][1]).abs()
+        + (q[1][0] - q[2][0]).abs()
+        + (q[1][1] - q[2][1]).abs();
+    if len > (1u64 << 26) as f64 {
+        return Err(errors::value(
+            "Bézier control polygon is longer than 2^26 pixels",
+        ));
+    }
+    let f = move |t: f64| {
+        let (a, b, c) = ((1.0 - t) * (1.0 - t), 2.0 * t * (1.0 - t) * w, t * t);
+        let d = a + b + c;
+        [
+            (a * q[0][0] + b * q[1][0] + c * q[2][0]) / d,
+            (a * q[0][1] + b * q[1][1] + c * q[2][1]) / d,
+        ]
+    };
+    let n = ((len * 4.0) as usize).max(8);
+    Ok(points(py, move |b| curve(f, 0.0, 1.0, n, false, clip, b)))
 }
 
 /// Adds the draw kernels to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(line, m)?)?;
+    m.add_function(wrap_pyfunction!(polyline, m)?)?;
+    m.add_function(wrap_pyfunction!(line_aa, m)?)?;
+    m.add_function(wrap_pyfunction!(polygon, m)?)?;
+    m.add("polygon_coverage", wrap_pyfunction!(polygon_coverage_, m)?)?;
+    m.add_function(wrap_pyfunction!(circle_perimeter, m)?)?;
+    m.add_function(wrap_pyfunction!(circle_perimeter_aa, m)?)?;
+    m.add("disk", wrap_pyfunction!(disk_spans_, m)?)?;
+    m.add_function(wrap_pyfunction!(ellipse, m)?)?;
+    m.add_function(wrap_pyfunction!(ellipse_perimeter, m)?)?;
+    m.add_function(wrap_pyfunction!(bezier_curve, m)?)?;
     Ok(())
 }

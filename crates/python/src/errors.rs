@@ -17,3 +17,11 @@ pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
 pub fn value(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
+
+/// A raster error as a Python exception.
+pub fn raster(e: scanray::raster::RasterError) -> PyErr {
+    match e {
+        scanray::raster::RasterError::Io(msg) => pyo3::exceptions::PyOSError::new_err(msg),
+        other => PyValueError::new_err(other.to_string()),
+    }
+}

@@ -1,13 +1,21 @@
 """scanray: exact, fast scan conversion and ray tracing.
 
-Submodules
-----------
+Submodules and classes
+----------------------
 draw
     Drop-in replacement for :mod:`skimage.draw` (``from scanray import draw``), built on
     scanray's exact scan converters.
+Canvas
+    An RGBA8 premultiplied canvas: exact-area polygon fills, strokes, lines, circles,
+    SVG, PNG output; its pixels are a zero-copy numpy view.
+svg
+    ``svg.render(svg, width=None)``: an SVG document to an (H, W, 4) uint8 array.
+trace
+    The ray tracer: ``trace.render(scene)`` to an (H, W, 3) float32 linear-light array.
 """
 
-from . import draw
+from . import draw, svg, trace
+from ._scanray import Canvas
 
-__all__ = ["draw"]
+__all__ = ["Canvas", "draw", "svg", "trace"]
 __version__ = "0.1.0"

@@ -60,7 +60,15 @@ pub fn antialias(name: &str) -> PyResult<Antialias> {
 fn contours_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<[f64; 2]>>> {
     let np = obj.py().import("numpy")?;
     let one = |o: &Bound<'_, PyAny>| -> PyResult<Vec<[f64; 2]>> {
-        let a = np.call_method1("asarray", (o, "float64"))?;
+        let raw = np.call_method1("asarray", (o,))?;
+        let kind: String = raw.getattr("dtype")?.getattr("kind")?.extract()?;
+        if !"biuf".contains(kind.as_str()) || kind.is_empty() {
+            return Err(PyTypeError::new_err(format!(
+                "points must hold numbers, got dtype {}",
+                raw.getattr("dtype")?.str()?
+            )));
+        }
+        let a = raw.call_method1("astype", ("float64",))?;
         let a: PyReadonlyArray2<'_, f64> = a.extract().map_err(|_| {
             PyTypeError::new_err("points must be an (N, 2) array of (x, y) or a list of them")
         })?;

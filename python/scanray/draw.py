@@ -132,7 +132,7 @@ def line(r0, c0, r1, c1):
            [0, 0, 1, 0],
            [0, 0, 0, 1]], dtype=uint8)
     """
-    return _scanray.line(_int(r0, "r0"), _int(c0, "c0"), _int(r1, "r1"), _int(c1, "c1"))
+    return _scanray.line(r0, c0, r1, c1)
 
 
 def line_clipped(r0, c0, r1, c1, shape):
@@ -161,7 +161,7 @@ def line_clipped(r0, c0, r1, c1, shape):
     ([0, 1, 2, 3], [5, 5, 5, 5])
     """
     return _scanray.line(
-        _int(r0, "r0"), _int(c0, "c0"), _int(r1, "r1"), _int(c1, "c1"), _shape2(shape)
+        r0, c0, r1, c1, _shape2(shape)
     )
 
 
@@ -202,7 +202,7 @@ def line_aa(r0, c0, r1, c1):
     >>> int(img[4, 4]), int(img[4, 5])
     (255, 0)
     """
-    return _scanray.line_aa(_int(r0, "r0"), _int(c0, "c0"), _int(r1, "r1"), _int(c1, "c1"))
+    return _scanray.line_aa(r0, c0, r1, c1)
 
 
 def polygon(r, c, shape=None, *, rule="nonzero"):
@@ -531,7 +531,7 @@ def circle_perimeter(r, c, radius, method="bresenham", shape=None):
     if method not in ("bresenham", "andres"):
         raise ValueError(f"Wrong method {method!r}: use 'bresenham' or 'andres'")
     return _scanray.circle_perimeter(
-        _int(r, "r"), _int(c, "c"), _int(radius, "radius"), method == "andres", _shape2(shape)
+        r, c, radius, method == "andres", _shape2(shape)
     )
 
 
@@ -577,7 +577,7 @@ def circle_perimeter_aa(r, c, radius, shape=None):
     (255, 255)
     """
     return _scanray.circle_perimeter_aa(
-        _int(r, "r"), _int(c, "c"), _int(radius, "radius"), _shape2(shape)
+        r, c, radius, _shape2(shape)
     )
 
 
@@ -677,10 +677,10 @@ def ellipse_perimeter(r, c, r_radius, c_radius, orientation=0, shape=None):
            [0, 0, 0, 0, 0, 0, 0]], dtype=uint8)
     """
     return _scanray.ellipse_perimeter(
-        _int(r, "r"),
-        _int(c, "c"),
-        _int(r_radius, "r_radius"),
-        _int(c_radius, "c_radius"),
+        r,
+        c,
+        r_radius,
+        c_radius,
         _float(orientation, "orientation"),
         _shape2(shape),
     )
@@ -726,12 +726,12 @@ def bezier_curve(r0, c0, r1, c1, r2, c2, weight, shape=None):
     ((1, 5), (8, 6))
     """
     return _scanray.bezier_curve(
-        _int(r0, "r0"),
-        _int(c0, "c0"),
-        _int(r1, "r1"),
-        _int(c1, "c1"),
-        _int(r2, "r2"),
-        _int(c2, "c2"),
+        r0,
+        c0,
+        r1,
+        c1,
+        r2,
+        c2,
         _float(weight, "weight"),
         _shape2(shape),
     )

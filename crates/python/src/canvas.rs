@@ -12,7 +12,7 @@
 
 use crate::errors;
 use numpy::ndarray::ArrayViewMut3;
-use numpy::{PyArray3, PyReadonlyArray2};
+use numpy::{PyArray3, PyArrayMethods, PyReadonlyArray2};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use scanray::raster::{
@@ -60,6 +60,9 @@ pub fn antialias(name: &str) -> PyResult<Antialias> {
 fn contours_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<[f64; 2]>>> {
     let np = obj.py().import("numpy")?;
     let one = |o: &Bound<'_, PyAny>| -> PyResult<Vec<[f64; 2]>> {
+        if let Ok(a) = o.downcast::<numpy::PyArray2<f64>>() {
+            return points_of(a.readonly());
+        }
         let raw = np.call_method1("asarray", (o,))?;
         let kind: String = raw.getattr("dtype")?.getattr("kind")?.extract()?;
         if !"biuf".contains(kind.as_str()) || kind.is_empty() {
@@ -72,19 +75,7 @@ fn contours_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<[f64; 2]>>> {
         let a: PyReadonlyArray2<'_, f64> = a.extract().map_err(|_| {
             PyTypeError::new_err("points must be an (N, 2) array of (x, y) or a list of them")
         })?;
-        let a = a.as_array();
-        if a.ncols() != 2 {
-            return Err(errors::value(format!(
-                "points must have shape (N, 2), got ({}, {})",
-                a.nrows(),
-                a.ncols()
-            )));
-        }
-        let pts: Vec<[f64; 2]> = a.rows().into_iter().map(|r| [r[0], r[1]]).collect();
-        if pts.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(errors::value("polygon vertex is NaN or infinite"));
-        }
-        Ok(pts)
+        points_of(a)
     };
     // A list whose first item is itself 2-D is a list of contours.
     let is_list_of_contours = obj.is_instance_of::<pyo3::types::PyList>()
@@ -98,6 +89,23 @@ fn contours_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<[f64; 2]>>> {
     } else {
         Ok(vec![one(obj)?])
     }
+}
+
+/// The (x, y) rows of an (N, 2) float64 array, checked for finite values.
+fn points_of(a: PyReadonlyArray2<'_, f64>) -> PyResult<Vec<[f64; 2]>> {
+    let a = a.as_array();
+    if a.ncols() != 2 {
+        return Err(errors::value(format!(
+            "points must have shape (N, 2), got ({}, {})",
+            a.nrows(),
+            a.ncols()
+        )));
+    }
+    let pts: Vec<[f64; 2]> = a.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+    if pts.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(errors::value("polygon vertex is NaN or infinite"));
+    }
+    Ok(pts)
 }
 
 /// An RGBA8 canvas with premultiplied pixels.

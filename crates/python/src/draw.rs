@@ -34,6 +34,51 @@ type Rcv<'py> = (
     Bound<'py, PyArray1<f64>>,
 );
 
+/// An integer argument: a Python int or anything with `__index__` (numpy integers), or a
+/// finite float truncated towards zero (as `int()` does; skimage's Cython signatures
+/// accept the same).
+#[derive(Clone, Copy)]
+pub struct Int(pub i64);
+
+impl<'py> FromPyObject<'py> for Int {
+    fn extract_bound(ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        if let Ok(v) = ob.extract::<i64>() {
+            return Ok(Int(v));
+        }
+        if let Ok(f) = ob.extract::<f64>() {
+            if !f.is_finite() {
+                return Err(errors::value("coordinate is NaN or infinite"));
+            }
+            if f.abs() >= 9.2e18 {
+                return Err(errors::value(format!(
+                    "coordinate {f} is outside the i64 range"
+                )));
+            }
+            return Ok(Int(f.trunc() as i64));
+        }
+        Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "expected an integer, got {}",
+            ob.get_type().name()?
+        )))
+    }
+}
+
+/// The most points one call returns (2 GiB of indices): larger outputs are refused
+/// instead of exhausting memory.
+const MAX_POINTS: u64 = 1 << 27;
+
+/// Below this many points the GIL is kept: releasing it costs more than the work.
+const GIL_FREE_POINTS: u64 = 1 << 15;
+
+fn check_points(n: u64, what: &str) -> PyResult<()> {
+    if n > MAX_POINTS {
+        return Err(errors::value(format!(
+            "{what} would have {n} pixels, more than {MAX_POINTS}; pass shape= to clip it"
+        )));
+    }
+    Ok(())
+}
+
 /// The whole `i32` plane, for unclipped calls.
 const PLANE: Rect = Rect::new(i32::MIN, i32::MIN, i32::MAX, i32::MAX);
 
@@ -43,7 +88,8 @@ pub fn to_i32(v: i64, what: &str) -> PyResult<i32> {
 }
 
 /// A non-negative radius as `u32`.
-fn to_radius(v: i64, what: &str) -> PyResult<u32> {
+fn to_radius(v: Int, what: &str) -> PyResult<u32> {
+    let v = v.0;
     u32::try_from(v).map_err(|_| {
         errors::value(format!(
             "{what} {v} must be a non-negative integer below 2^32"
@@ -114,18 +160,24 @@ impl RcBuf {
     }
 }
 
-/// Runs `f` with the GIL released and returns its points as `(rr, cc)`.
-fn points<'py>(py: Python<'py>, f: impl FnOnce(&mut RcBuf) + Send) -> Rc<'py> {
-    let buf = py.allow_threads(|| {
+/// Runs `f` (with the GIL released when about `estimate` points make it worth it) and
+/// returns its points as `(rr, cc)`.
+fn points<'py>(py: Python<'py>, estimate: u64, f: impl FnOnce(&mut RcBuf) + Send) -> Rc<'py> {
+    let run = || {
         let mut b = RcBuf::default();
         f(&mut b);
         b
-    });
+    };
+    let buf = if estimate >= GIL_FREE_POINTS {
+        py.allow_threads(run)
+    } else {
+        run()
+    };
     buf.into_py(py)
 }
 
-fn pt(r: i64, c: i64) -> PyResult<Point> {
-    Ok(Point::new(to_i32(c, "column")?, to_i32(r, "row")?))
+fn pt(r: Int, c: Int) -> PyResult<Point> {
+    Ok(Point::new(to_i32(c.0, "column")?, to_i32(r.0, "row")?))
 }
 
 /// The midpoint line from (r0, c0) to (r1, c1), optionally clipped to `shape`.
@@ -133,15 +185,17 @@ fn pt(r: i64, c: i64) -> PyResult<Point> {
 #[pyo3(signature = (r0, c0, r1, c1, shape=None))]
 fn line<'py>(
     py: Python<'py>,
-    r0: i64,
-    c0: i64,
-    r1: i64,
-    c1: i64,
+    r0: Int,
+    c0: Int,
+    r1: Int,
+    c1: Int,
     shape: Option<(i64, i64)>,
 ) -> PyResult<Rc<'py>> {
     let (p0, p1) = (pt(r0, c0)?, pt(r1, c1)?);
     let clip = clip_of(shape)?.unwrap_or(PLANE);
-    Ok(points(py, move |b| {
+    let n = line_points_clipped(p0, p1, clip).remaining();
+    check_points(n, "line")?;
+    Ok(points(py, n, move |b| {
         b.extend(line_points_clipped(p0, p1, clip))
     }))
 }
@@ -167,13 +221,18 @@ fn polyline<'py>(
     let mut verts = rows
         .iter()
         .zip(&cols)
-        .map(|(&r, &c)| pt(r, c))
+        .map(|(&r, &c)| pt(Int(r), Int(c)))
         .collect::<PyResult<Vec<Point>>>()?;
     if closed && verts.len() > 1 && verts.first() != verts.last() {
         verts.push(verts[0]);
     }
     let clip = clip_of(shape)?.unwrap_or(PLANE);
-    Ok(points(py, move |b| chain(&verts, clip, b)))
+    let n: u64 = verts
+        .windows(2)
+        .map(|w| line_points_clipped(w[0], w[1], clip).remaining())
+        .sum();
+    check_points(n, "polygon perimeter")?;
+    Ok(points(py, n, move |b| chain(&verts, clip, b)))
 }
 
 /// Midpoint lines through `verts`, each shared vertex once.
@@ -204,10 +263,10 @@ fn chain(verts: &[Point], clip: Rect, b: &mut RcBuf) {
 #[pyo3(signature = (r0, c0, r1, c1, shape=None))]
 fn line_aa<'py>(
     py: Python<'py>,
-    r0: i64,
-    c0: i64,
-    r1: i64,
-    c1: i64,
+    r0: Int,
+    c0: Int,
+    r1: Int,
+    c1: Int,
     shape: Option<(i64, i64)>,
 ) -> PyResult<Rcv<'py>> {
     let (p0, p1) = (pt(r0, c0)?, pt(r1, c1)?);
@@ -282,10 +341,11 @@ fn polygon<'py>(
     let spans = py
         .allow_threads(|| polygon_spans(&contours, rule, clip))
         .map_err(errors::raster)?;
-    Ok(points(py, move |b| {
-        let n: usize = spans.iter().map(|s| (s.x1 - s.x0) as usize).sum();
-        b.rr.reserve(n);
-        b.cc.reserve(n);
+    let n: u64 = spans.iter().map(|s| (s.x1 - s.x0) as u64).sum();
+    check_points(n, "polygon")?;
+    Ok(points(py, n, move |b| {
+        b.rr.reserve(n as usize);
+        b.cc.reserve(n as usize);
         for s in &spans {
             for x in s.x0..s.x1 {
                 b.rr.push(s.y as isize);
@@ -348,9 +408,9 @@ fn polygon_coverage_<'py>(
 #[pyo3(signature = (r, c, radius, andres=false, shape=None))]
 fn circle_perimeter<'py>(
     py: Python<'py>,
-    r: i64,
-    c: i64,
-    radius: i64,
+    r: Int,
+    c: Int,
+    radius: Int,
     andres: bool,
     shape: Option<(i64, i64)>,
 ) -> PyResult<Rc<'py>> {
@@ -359,9 +419,15 @@ fn circle_perimeter<'py>(
     let clip = clip_of(shape)?;
     if andres {
         let clip = clip.unwrap_or(PLANE);
-        return Ok(points(py, move |b| andres_circle(center, radius, clip, b)));
+        let n = circle_estimate(radius, Some(clip));
+        check_points(n, "circle")?;
+        return Ok(points(py, n, move |b| {
+            andres_circle(center, radius, clip, b)
+        }));
     }
-    Ok(points(py, move |b| match clip {
+    let n = circle_estimate(radius, clip);
+    check_points(n, "circle")?;
+    Ok(points(py, n, move |b| match clip {
         None => b.extend(circle_points(center, radius)),
         Some(clip) => b.extend(circle_points_clipped(center, radius, clip)),
     }))
@@ -396,6 +462,18 @@ fn andres_circle(center: Point, radius: u32, clip: Rect, b: &mut RcBuf) {
     }
 }
 
+/// An upper bound on the pixels of a circle of `radius` (8 per octant column), or of its
+/// clipped part.
+fn circle_estimate(radius: u32, clip: Option<Rect>) -> u64 {
+    let full = 8 * (radius as u64 + 1);
+    match clip {
+        Some(c) if !c.is_empty() && c.width() < (1 << 31) => {
+            full.min(4 * (c.width() as u64 + c.height() as u64))
+        }
+        _ => full,
+    }
+}
+
 /// The distinct images of the octant offset (x, y), 0 <= x <= y, under the eight
 /// symmetries of the square grid.
 fn octants(x: i64, y: i64, emit: &mut impl FnMut(i64, i64)) {
@@ -427,14 +505,15 @@ fn octants(x: i64, y: i64, emit: &mut impl FnMut(i64, i64)) {
 #[pyo3(signature = (r, c, radius, shape=None))]
 fn circle_perimeter_aa<'py>(
     py: Python<'py>,
-    r: i64,
-    c: i64,
-    radius: i64,
+    r: Int,
+    c: Int,
+    radius: Int,
     shape: Option<(i64, i64)>,
 ) -> PyResult<Rcv<'py>> {
     let center = pt(r, c)?;
     let radius = to_radius(radius, "radius")?;
     let clip = clip_of(shape)?.unwrap_or(PLANE);
+    check_points(2 * circle_estimate(radius, None), "circle")?;
     let (buf, val) = py.allow_threads(move || aa_circle(center, radius, clip));
     let (rr, cc) = buf.into_py(py);
     Ok((rr, cc, val.into_pyarray(py)))
@@ -497,15 +576,21 @@ fn aa_circle(center: Point, radius: u32, clip: Rect) -> (RcBuf, Vec<f64>) {
 #[pyo3(signature = (r, c, radius, shape=None))]
 fn disk_spans_<'py>(
     py: Python<'py>,
-    r: i64,
-    c: i64,
-    radius: i64,
+    r: Int,
+    c: Int,
+    radius: Int,
     shape: Option<(i64, i64)>,
 ) -> PyResult<Rc<'py>> {
     let center = pt(r, c)?;
     let radius = to_radius(radius, "radius")?;
     let clip = clip_of(shape)?;
-    Ok(points(py, move |b| {
+    let d = 2 * radius as u64 + 1;
+    let n = match clip {
+        None => d * d,
+        Some(c) => (d.min(c.width() as u64)) * (d.min(c.height() as u64)),
+    };
+    check_points(n, "disk")?;
+    Ok(points(py, n, move |b| {
         let mut put = |s: scanray::raster::Span| {
             for x in s.x0..s.x1 {
                 b.rr.push(s.y as isize);
@@ -549,7 +634,7 @@ fn ellipse<'py>(
         c1 = c1.min(clip.x1 as i64 - 1);
     }
     let area = (r1 - r0 + 1).max(0) as u128 * (c1 - c0 + 1).max(0) as u128;
-    if area > 1 << 30 {
+    if area > MAX_POINTS as u128 {
         return Err(errors::value(format!(
             "ellipse bounding box of {area} pixels is too large; pass shape= to clip it"
         )));
@@ -558,7 +643,7 @@ fn ellipse<'py>(
     to_i32(r1, "row")?;
     to_i32(c0, "column")?;
     to_i32(c1, "column")?;
-    Ok(points(py, move |b| {
+    Ok(points(py, area as u64, move |b| {
         for i in r0..=r1 {
             let dr = i as f64 - r;
             for j in c0..=c1 {
@@ -580,10 +665,10 @@ fn ellipse<'py>(
 #[pyo3(signature = (r, c, r_radius, c_radius, orientation=0.0, shape=None))]
 fn ellipse_perimeter<'py>(
     py: Python<'py>,
-    r: i64,
-    c: i64,
-    r_radius: i64,
-    c_radius: i64,
+    r: Int,
+    c: Int,
+    r_radius: Int,
+    c_radius: Int,
     orientation: f64,
     shape: Option<(i64, i64)>,
 ) -> PyResult<Rc<'py>> {
@@ -594,7 +679,9 @@ fn ellipse_perimeter<'py>(
     let clip = clip_of(shape)?.unwrap_or(PLANE);
     if orientation == 0.0 {
         let pts = ellipse_points(center, a, bb).map_err(errors::raster)?;
-        return Ok(points(py, move |b| {
+        let n = 4 * (a as u64 + bb as u64 + 1);
+        check_points(n, "ellipse")?;
+        return Ok(points(py, n, move |b| {
             b.extend(pts.filter(|p| clip.contains(*p)))
         }));
     }
@@ -612,7 +699,7 @@ fn ellipse_perimeter<'py>(
         [cr + u * co - v * s, cc - u * s - v * co]
     };
     let n = ((a.max(bb) as f64) * 8.0).max(16.0) as usize;
-    Ok(points(py, move |b| {
+    Ok(points(py, n as u64, move |b| {
         curve(f, 0.0, std::f64::consts::TAU, n, true, clip, b)
     }))
 }
@@ -667,12 +754,12 @@ fn curve(
 #[allow(clippy::too_many_arguments)]
 fn bezier_curve<'py>(
     py: Python<'py>,
-    r0: i64,
-    c0: i64,
-    r1: i64,
-    c1: i64,
-    r2: i64,
-    c2: i64,
+    r0: Int,
+    c0: Int,
+    r1: Int,
+    c1: Int,
+    r2: Int,
+    c2: Int,
     weight: f64,
     shape: Option<(i64, i64)>,
 ) -> PyResult<Rc<'py>> {
@@ -687,9 +774,9 @@ fn bezier_curve<'py>(
         + (q[0][1] - q[1][1]).abs()
         + (q[1][0] - q[2][0]).abs()
         + (q[1][1] - q[2][1]).abs();
-    if len > (1u64 << 26) as f64 {
+    if len > (1u64 << 24) as f64 {
         return Err(errors::value(
-            "Bézier control polygon is longer than 2^26 pixels",
+            "Bézier control polygon is longer than 2^24 pixels",
         ));
     }
     let f = move |t: f64| {
@@ -701,7 +788,9 @@ fn bezier_curve<'py>(
         ]
     };
     let n = ((len * 4.0) as usize).max(8);
-    Ok(points(py, move |b| curve(f, 0.0, 1.0, n, false, clip, b)))
+    Ok(points(py, n as u64, move |b| {
+        curve(f, 0.0, 1.0, n, false, clip, b)
+    }))
 }
 
 /// Adds the draw kernels to the module.

@@ -671,9 +671,9 @@ def ellipse_perimeter(r, c, r_radius, c_radius, orientation=0, shape=None):
     >>> img[rr, cc] = 1
     >>> img
     array([[0, 0, 0, 0, 0, 0, 0],
-           [0, 1, 1, 1, 1, 1, 0],
+           [0, 0, 1, 1, 1, 0, 0],
            [0, 1, 0, 0, 0, 1, 0],
-           [0, 1, 1, 1, 1, 1, 0],
+           [0, 0, 1, 1, 1, 0, 0],
            [0, 0, 0, 0, 0, 0, 0]], dtype=uint8)
     """
     return _scanray.ellipse_perimeter(
@@ -866,6 +866,12 @@ def set_color(image, coords, color, alpha=1):
         Color to be assigned to coordinates in the image.
     alpha : scalar or (K,) ndarray
         Alpha values used to blend color with image. 0 is transparent, 1 is opaque.
+
+    Returns
+    -------
+    None
+        The image is modified in place: ``image[rr, cc] = (1 - alpha) * image[rr, cc]
+        + alpha * color``.
 
     Examples
     --------

@@ -1,0 +1,45 @@
+"""The code in docs/python.md and the docstring examples run as written."""
+
+import doctest
+import os
+import re
+
+import pytest
+
+import scanray
+import scanray.draw
+import scanray.svg
+import scanray.trace
+
+
+def python_blocks(path):
+    text = open(path, encoding="utf-8").read()
+    return re.findall(r"```python\n(.*?)```", text, flags=re.S)
+
+
+def test_docs_python_md_code_blocks_run(root, monkeypatch):
+    blocks = python_blocks(root / "docs" / "python.md")
+    assert len(blocks) >= 3
+    monkeypatch.chdir(root)
+    env = {}
+    for code in blocks:
+        exec(compile(code, "docs/python.md", "exec"), env)
+    assert env["img"].shape == (64, 64, 3)
+
+
+@pytest.mark.parametrize("mod", [scanray.draw, scanray.svg, scanray.trace])
+def test_docstring_examples(mod):
+    res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert res.attempted > 0
+    assert res.failed == 0
+
+
+def test_every_public_function_has_a_numpy_style_docstring():
+    for mod in (scanray.draw, scanray.svg, scanray.trace):
+        for name in mod.__all__:
+            obj = getattr(mod, name)
+            if isinstance(obj, type):
+                continue
+            doc = obj.__doc__ or ""
+            assert "Parameters\n" in doc and "Returns\n" in doc, f"{mod.__name__}.{name}"
+    assert "Parameters" in scanray.draw.line.__doc__

@@ -57,6 +57,7 @@ def draw_cases():
         cases.append((name, c))
 
     case("line 300 px", lambda: sd.line(0, 0, 200, 300), lambda: kd.line(0, 0, 200, 300))
+    case("line 3000 px", lambda: sd.line(0, 0, 2000, 3000), lambda: kd.line(0, 0, 2000, 3000))
     case(
         "polygon 10 vertices, 256^2",
         lambda: sd.polygon(poly_r, poly_c, (256, 256)),
@@ -73,6 +74,11 @@ def draw_cases():
         lambda: kd.circle_perimeter(128, 128, 100),
     )
     case("line_aa 300 px", lambda: sd.line_aa(0, 0, 200, 300), lambda: kd.line_aa(0, 0, 200, 300))
+    case(
+        "polygon_perimeter 10 vertices",
+        lambda: sd.polygon_perimeter(poly_r, poly_c, (256, 256)),
+        lambda: kd.polygon_perimeter(poly_r, poly_c, (256, 256)),
+    )
     return cases
 
 

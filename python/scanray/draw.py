@@ -457,6 +457,8 @@ def disk(center, radius, *, shape=None):
     """
     r, c = center
     s = _shape2(shape)
+    if type(r) is int and type(c) is int and type(radius) is int and radius >= 0:
+        return _scanray.disk(r, c, radius, s)
     if all(_is_integral(v) for v in (r, c, radius)) and radius >= 0:
         return _scanray.disk(int(r), int(c), int(radius), s)
     rad = _float(radius, "radius")

@@ -147,6 +147,13 @@ impl RcBuf {
         self.rr.push(p.y as isize);
         self.cc.push(p.x as isize);
     }
+    /// The pixels `x0 <= x < x1` of row `y`.
+    #[inline]
+    fn span(&mut self, y: i32, x0: i32, x1: i32) {
+        let n = (x1 - x0).max(0) as usize;
+        self.rr.extend(std::iter::repeat(y as isize).take(n));
+        self.cc.extend((x0..x1).map(|x| x as isize));
+    }
     fn extend(&mut self, pts: impl Iterator<Item = Point>) {
         let (lo, _) = pts.size_hint();
         self.rr.reserve(lo);
@@ -347,10 +354,7 @@ fn polygon<'py>(
         b.rr.reserve(n as usize);
         b.cc.reserve(n as usize);
         for s in &spans {
-            for x in s.x0..s.x1 {
-                b.rr.push(s.y as isize);
-                b.cc.push(x as isize);
-            }
+            b.span(s.y, s.x0, s.x1);
         }
     }))
 }
@@ -591,12 +595,7 @@ fn disk_spans_<'py>(
     };
     check_points(n, "disk")?;
     Ok(points(py, n, move |b| {
-        let mut put = |s: scanray::raster::Span| {
-            for x in s.x0..s.x1 {
-                b.rr.push(s.y as isize);
-                b.cc.push(x as isize);
-            }
-        };
+        let mut put = |s: scanray::raster::Span| b.span(s.y, s.x0, s.x1);
         match clip {
             None => disk_spans(center, radius).for_each(&mut put),
             Some(clip) => disk_spans_clipped(center, radius, clip).for_each(&mut put),

@@ -151,7 +151,7 @@ impl RcBuf {
     #[inline]
     fn span(&mut self, y: i32, x0: i32, x1: i32) {
         let n = (x1 - x0).max(0) as usize;
-        self.rr.extend(std::iter::repeat(y as isize).take(n));
+        self.rr.resize(self.rr.len() + n, y as isize);
         self.cc.extend((x0..x1).map(|x| x as isize));
     }
     fn extend(&mut self, pts: impl Iterator<Item = Point>) {

@@ -43,3 +43,16 @@ def test_every_public_function_has_a_numpy_style_docstring():
             doc = obj.__doc__ or ""
             assert "Parameters\n" in doc and "Returns\n" in doc, f"{mod.__name__}.{name}"
     assert "Parameters" in scanray.draw.line.__doc__
+
+
+def test_canvas_docstrings():
+    finder = doctest.DocTestFinder()
+    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    tests = finder.find(scanray.Canvas.__doc__, "Canvas", globs={})
+    assert sum(len(t.examples) for t in tests) > 0
+    for t in tests:
+        runner.run(t)
+    assert runner.failures == 0
+    for name in ("fill_polygon", "stroke", "line", "circle", "draw_svg", "to_png"):
+        doc = getattr(scanray.Canvas, name).__doc__
+        assert "Parameters" in doc and "Returns" in doc, name

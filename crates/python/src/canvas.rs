@@ -109,6 +109,25 @@ fn points_of(a: PyReadonlyArray2<'_, f64>) -> PyResult<Vec<[f64; 2]>> {
 }
 
 /// An RGBA8 canvas with premultiplied pixels.
+///
+/// Parameters
+/// ----------
+/// width, height : int
+///     Size in pixels (at least 1, at most 2^28 pixels in all).
+///
+/// Notes
+/// -----
+/// Coordinates are continuous ``(x, y)``, x to the right and y down, with integer values
+/// at pixel centres (pixel (0, 0) covers [-1/2, 1/2]^2). Colours are straight sRGB bytes
+/// ``(r, g, b)`` or ``(r, g, b, a)``; blending is source-over on the sRGB bytes.
+///
+/// Examples
+/// --------
+/// >>> import scanray
+/// >>> cv = scanray.Canvas(4, 3)
+/// >>> cv.fill_polygon([[-0.5, -0.5], [1.5, -0.5], [1.5, 2.5], [-0.5, 2.5]], (255, 0, 0))
+/// >>> cv.pixels[:, :, 0].tolist()
+/// [[255, 255, 0, 0], [255, 255, 0, 0], [255, 255, 0, 0]]
 #[pyclass(module = "scanray._scanray")]
 pub struct Canvas {
     pub(crate) inner: RasterCanvas,
@@ -157,7 +176,9 @@ impl Canvas {
         self.inner.height()
     }
 
-    /// The premultiplied RGBA8 pixels as a writable (H, W, 4) uint8 view (no copy).
+    /// The pixels: a writable (H, W, 4) uint8 view of the canvas memory (no copy).
+    ///
+    /// Premultiplied RGBA. The view keeps the canvas alive and sees every later drawing.
     #[getter]
     fn pixels<'py>(slf: Bound<'py, Self>) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let (h, w, ptr) = {
@@ -168,14 +189,30 @@ impl Canvas {
         view(slf.into_any(), h, w, ptr)
     }
 
-    /// Fills every pixel with one straight colour.
+    /// Set every pixel to one colour (straight sRGB bytes), replacing what was there.
     fn clear(&mut self, color: &Bound<'_, PyAny>) -> PyResult<()> {
         let c = color_of(color)?;
         self.inner.clear(c);
         Ok(())
     }
 
-    /// Fills a polygon (an (N, 2) array of (x, y), or a list of them for several contours).
+    /// Fill a polygon.
+    ///
+    /// Parameters
+    /// ----------
+    /// points : (N, 2) array_like or list of them
+    ///     Vertices ``(x, y)``; a list of arrays gives several contours (holes, islands).
+    /// color : sequence of int
+    ///     ``(r, g, b)`` or ``(r, g, b, a)``, straight sRGB bytes.
+    /// rule : {'nonzero', 'evenodd'}, optional
+    ///     Fill rule.
+    /// aa : {'exact', 'ssaa4', 'none'}, optional
+    ///     Exact area coverage (default), n x n supersampling (``'ssaaN'``, N in 1..16),
+    ///     or none (the pixel-centre rule of :func:`scanray.draw.polygon`).
+    ///
+    /// Returns
+    /// -------
+    /// None
     #[pyo3(signature = (points, color, rule="nonzero", aa="exact"))]
     fn fill_polygon(
         &mut self,
@@ -194,7 +231,32 @@ impl Canvas {
         self.fill(py, &contours, rule, color, aa)
     }
 
-    /// Strokes a polyline of (x, y) points.
+    /// Stroke a polyline.
+    ///
+    /// Parameters
+    /// ----------
+    /// points : (N, 2) array_like or list of them
+    ///     Vertices ``(x, y)`` of one or several polylines.
+    /// width : float
+    ///     Stroke width in pixels.
+    /// color : sequence of int, optional
+    ///     Straight sRGB bytes; black by default.
+    /// join : {'miter', 'bevel', 'round'}, optional
+    ///     Join style (miters longer than ``miter_limit`` widths become bevels).
+    /// cap : {'butt', 'square', 'round'}, optional
+    ///     Cap style of open ends.
+    /// dash : sequence of float, optional
+    ///     Alternating on/off lengths, starting with "on".
+    /// closed : bool, optional
+    ///     Close each polyline back to its first point.
+    /// miter_limit : float, optional
+    ///     SVG's ``stroke-miterlimit`` (default 4).
+    /// aa : {'exact', 'ssaa4', 'none'}, optional
+    ///     Antialiasing of the stroke outline.
+    ///
+    /// Returns
+    /// -------
+    /// None
     #[pyo3(signature = (points, width, color=None, join="miter", cap="butt", dash=None,
                         closed=false, miter_limit=4.0, aa="exact"))]
     #[allow(clippy::too_many_arguments)]
@@ -251,8 +313,23 @@ impl Canvas {
         self.fill(py, &outline, FillRule::NonZero, color, aa)
     }
 
-    /// Draws a line from (x0, y0) to (x1, y1): the midpoint line (integer endpoints) when
-    /// `aa="none"` and no width is given, Wu's line with `aa="wu"`, else a stroke.
+    /// Draw a line from (x0, y0) to (x1, y1).
+    ///
+    /// Parameters
+    /// ----------
+    /// x0, y0, x1, y1 : float
+    ///     Endpoints.
+    /// color : sequence of int
+    ///     Straight sRGB bytes.
+    /// width : float, optional
+    ///     When given, the line is stroked with this width (butt caps, exact coverage).
+    /// aa : {'none', 'wu'}, optional
+    ///     Without a width: the midpoint line between the rounded endpoints (``'none'``,
+    ///     the pixels of :func:`scanray.draw.line`) or Wu's antialiased line.
+    ///
+    /// Returns
+    /// -------
+    /// None
     #[pyo3(signature = (x0, y0, x1, y1, color, width=None, aa="none"))]
     #[allow(clippy::too_many_arguments)]
     fn line(
@@ -310,9 +387,26 @@ impl Canvas {
         }
     }
 
-    /// Draws a circle of `radius` around (cx, cy): filled (default) or outlined with
-    /// `width`, antialiased exactly (`aa="exact"`) or the midpoint circle/disk (`aa="none"`,
-    /// integer centre and radius).
+    /// Draw a disk, or a circle outline.
+    ///
+    /// Parameters
+    /// ----------
+    /// cx, cy : float
+    ///     Centre.
+    /// radius : float
+    ///     Radius (at least 0).
+    /// color : sequence of int
+    ///     Straight sRGB bytes.
+    /// width : float, optional
+    ///     Outline width; without it the disk is filled.
+    /// aa : {'exact', 'none'}, optional
+    ///     Exact area coverage, or the midpoint circle / disk of the rounded centre and
+    ///     radius (the pixels of :func:`scanray.draw.circle_perimeter` and
+    ///     :func:`scanray.draw.disk`).
+    ///
+    /// Returns
+    /// -------
+    /// None
     #[pyo3(signature = (cx, cy, radius, color, width=None, aa="exact"))]
     #[allow(clippy::too_many_arguments)]
     fn circle(
@@ -367,8 +461,19 @@ impl Canvas {
         }
     }
 
-    /// Renders an SVG (text, bytes or a file path) at the canvas width and composites it
-    /// source-over onto the canvas. Returns the list of warnings (skipped features).
+    /// Render an SVG document onto the canvas.
+    ///
+    /// Parameters
+    /// ----------
+    /// svg : str, bytes or path-like
+    ///     SVG text or a file; rendered at the canvas width and composited source-over.
+    /// aa : {'exact', 'ssaa4', 'none'}, optional
+    ///     Antialiasing mode.
+    ///
+    /// Returns
+    /// -------
+    /// warnings : list of str
+    ///     Skipped features, ``file:line:column: what``.
     #[pyo3(signature = (svg, aa="exact"))]
     fn draw_svg(
         &mut self,
@@ -389,7 +494,17 @@ impl Canvas {
         Ok(warnings.iter().map(|w| w.with_file(&name)).collect())
     }
 
-    /// Writes the canvas as a PNG (straight alpha), atomically.
+    /// Write the canvas as a PNG (8-bit straight RGBA).
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or path-like
+    ///     Output file. It is written to a temporary file in the same folder and renamed
+    ///     into place, so a failure never leaves a half-written file.
+    ///
+    /// Returns
+    /// -------
+    /// None
     fn to_png(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         let bytes = py
             .allow_threads(|| self.inner.encode_png())

@@ -306,7 +306,7 @@ impl Canvas {
             st.dash = Some(Dash::new(d, 0.0));
         }
         let aa = antialias(aa)?;
-        let tol = scanray::raster::path::DEFAULT_TOLERANCE;
+        let tol = scanray::raster::DEFAULT_TOLERANCE;
         let outline = py
             .allow_threads(|| st.outline_polylines(&lines, tol))
             .map_err(errors::raster)?;

@@ -14,8 +14,8 @@ use numpy::{IntoPyArray, PyArray3, PyReadonlyArray3};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use scanray::scene::SceneError;
-use scanray::trace::render::{render, RenderOptions};
-use scanray::trace::scene::Scene as TraceScene;
+use scanray::trace::{render, RenderOptions};
+use scanray::trace::Scene as TraceScene;
 use scanray::trace::DVec3;
 use std::path::PathBuf;
 
@@ -75,7 +75,7 @@ impl Scene {
     /// The built-in demo scene (what `scanray render` draws without a scene file).
     #[staticmethod]
     fn demo() -> PyResult<Self> {
-        let inner = scanray::scene::demo::demo_scene().map_err(scene_error)?;
+        let inner = scanray::scene::demo_scene().map_err(scene_error)?;
         Ok(Self {
             inner,
             warnings: Vec::new(),

@@ -52,10 +52,11 @@ def find_browser():
     if driver is None and pathlib.Path("/usr/lib/chromium/chromedriver").exists():
         driver = "/usr/lib/chromium/chromedriver"
     if chromium is None or driver is None:
-        pytest.skip(
-            "headless Chromium not found: apt-get install -y chromium chromium-driver "
-            "(or set CHROMIUM_BIN and CHROMEDRIVER_BIN)"
-        )
+        why = ("headless Chromium not found: apt-get install -y chromium chromium-driver "
+               "(or set CHROMIUM_BIN and CHROMEDRIVER_BIN)")
+        if os.environ.get("SCANRAY_REQUIRE_BROWSER"):
+            pytest.fail(why + "; SCANRAY_REQUIRE_BROWSER is set, so the browser test may not skip")
+        pytest.skip(why)
     return chromium, driver
 
 

@@ -11,3 +11,9 @@ from . import draw
 
 __all__ = ["draw"]
 __version__ = "0.1.0"
+
+# Ray queries on numpy arrays (scanray.Mesh) and the trimesh drop-in (scanray.ray).
+from . import ray  # noqa: E402
+from .mesh import Mesh  # noqa: E402
+
+__all__ += ["Mesh", "ray"]

@@ -9,6 +9,7 @@
 mod canvas;
 mod draw;
 mod errors;
+mod mesh;
 mod svg;
 mod trace;
 
@@ -22,5 +23,6 @@ fn _scanray(m: &Bound<'_, PyModule>) -> PyResult<()> {
     canvas::register(m)?;
     svg::register(m)?;
     trace::register(m)?;
+    mesh::register(m)?;
     Ok(())
 }

@@ -18,6 +18,7 @@ What differs, on purpose:
   for every point not on the surface; the two-direction check and the retry of trimesh's
   ``ray_util.contains_points`` are kept for meshes with holes, with a fixed retry direction
   (trimesh draws a random one), so results are reproducible.
+* A hit at ``t = 0`` (a ray starting on the surface) counts, as in both trimesh engines.
 * Zero-length or non-finite ray directions and non-finite origins raise ``ValueError``.
 
 The mesh is translated so that its bounding-box centre is the origin before it is rounded
@@ -35,6 +36,10 @@ import numpy as np
 from ._scanray import Mesh
 
 __all__ = ["RayMeshIntersector"]
+
+# Hits at t >= 0 count (the largest float32 below 0 is the open bound), as in both trimesh
+# engines (Embree's tnear = 0 is inclusive): a ray starting on the surface hits it.
+_T_MIN = -1e-45
 
 # trimesh's own first test direction (ray_util.contains_points), then a fixed second one
 # for the points whose two directions disagree.
@@ -168,7 +173,7 @@ class RayMeshIntersector:
             t = np.zeros(0, dtype=np.float32)
         elif multiple_hits:
             index_ray, index_tri, t, _, _ = engine.intersect_all(
-                o - centre, d, max_hits=max_hits, threads=self.threads
+                o - centre, d, t_min=_T_MIN, max_hits=max_hits, threads=self.threads
             )
             if len(index_ray):
                 # Depth-major order: rank of each hit within its ray, stable sort by rank.
@@ -178,7 +183,7 @@ class RayMeshIntersector:
                 order = np.argsort(depth, kind="stable")
                 index_ray, index_tri, t = index_ray[order], index_tri[order], t[order]
         else:
-            t_all, prim, _, _ = engine.intersect(o - centre, d, threads=self.threads)
+            t_all, prim, _, _ = engine.intersect(o - centre, d, t_min=_T_MIN, threads=self.threads)
             index_ray = np.flatnonzero(prim >= 0).astype(np.int64)
             index_tri = prim[index_ray]
             t = t_all[index_ray]
@@ -233,7 +238,7 @@ class RayMeshIntersector:
         engine, centre, _, _ = self._engine()
         if engine is None or len(o) == 0:
             return np.full(len(o), -1, dtype=np.int64)
-        return engine.intersect(o - centre, d, threads=self.threads)[1]
+        return engine.intersect(o - centre, d, t_min=_T_MIN, threads=self.threads)[1]
 
     def intersects_any(self, ray_origins, ray_directions, **kwargs):
         """Whether each ray hits the mesh.
@@ -251,7 +256,7 @@ class RayMeshIntersector:
         engine, centre, _, _ = self._engine()
         if engine is None or len(o) == 0:
             return np.zeros(len(o), dtype=bool)
-        return engine.occluded(o - centre, d, threads=self.threads)
+        return engine.occluded(o - centre, d, t_min=_T_MIN, threads=self.threads)
 
     def contains_points(self, points):
         """Whether each point is inside the mesh (crossing parity).
@@ -292,8 +297,8 @@ class RayMeshIntersector:
     def _parity(self, engine, p, direction):
         """Inside by crossing parity along ``±direction``; also which points are unsure."""
         d = np.broadcast_to(direction, p.shape)
-        fwd = engine.count_hits(p, d, threads=self.threads)
-        back = engine.count_hits(p, -d, threads=self.threads)
+        fwd = engine.count_hits(p, d, t_min=_T_MIN, threads=self.threads)
+        back = engine.count_hits(p, -d, t_min=_T_MIN, threads=self.threads)
         odd_f, odd_b = fwd % 2 == 1, back % 2 == 1
         agree = odd_f == odd_b
         free = (fwd == 0) | (back == 0)

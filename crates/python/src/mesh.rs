@@ -66,17 +66,17 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 // Input arrays
 // ---------------------------------------------------------------------------------------
 
-/// An (N, 3) float array, read in place.
+/// An (N, 3) float array, read in place (a flat slice when it is C-contiguous).
 enum Rows<'a> {
-    F32(ArrayView2<'a, f32>),
-    F64(ArrayView2<'a, f64>),
+    F32(ArrayView2<'a, f32>, Option<&'a [f32]>),
+    F64(ArrayView2<'a, f64>, Option<&'a [f64]>),
 }
 
 impl Rows<'_> {
     fn len(&self) -> usize {
         match self {
-            Rows::F32(a) => a.nrows(),
-            Rows::F64(a) => a.nrows(),
+            Rows::F32(a, _) => a.nrows(),
+            Rows::F64(a, _) => a.nrows(),
         }
     }
 
@@ -84,8 +84,10 @@ impl Rows<'_> {
     #[inline]
     fn get(&self, i: usize) -> [f32; 3] {
         match self {
-            Rows::F32(a) => [a[[i, 0]], a[[i, 1]], a[[i, 2]]],
-            Rows::F64(a) => [a[[i, 0]] as f32, a[[i, 1]] as f32, a[[i, 2]] as f32],
+            Rows::F32(_, Some(s)) => [s[3 * i], s[3 * i + 1], s[3 * i + 2]],
+            Rows::F32(a, None) => [a[[i, 0]], a[[i, 1]], a[[i, 2]]],
+            Rows::F64(_, Some(s)) => [s[3 * i] as f32, s[3 * i + 1] as f32, s[3 * i + 2] as f32],
+            Rows::F64(a, None) => [a[[i, 0]] as f32, a[[i, 1]] as f32, a[[i, 2]] as f32],
         }
     }
 }
@@ -99,8 +101,15 @@ enum FloatArray<'py> {
 impl FloatArray<'_> {
     fn rows(&self) -> Rows<'_> {
         match self {
-            FloatArray::F32(a) => Rows::F32(a.as_array()),
-            FloatArray::F64(a) => Rows::F64(a.as_array()),
+            // (`to_slice` of the view: C order only; a Fortran-ordered array is strided.)
+            FloatArray::F32(a) => {
+                let v = a.as_array();
+                Rows::F32(v, v.to_slice())
+            }
+            FloatArray::F64(a) => {
+                let v = a.as_array();
+                Rows::F64(v, v.to_slice())
+            }
         }
     }
 }
@@ -345,8 +354,8 @@ impl RaySet<'_> {
 /// Row `i` as the caller gave it.
 fn fmt3(r: &Rows<'_>, i: usize) -> String {
     match r {
-        Rows::F32(a) => format!("[{}, {}, {}]", a[[i, 0]], a[[i, 1]], a[[i, 2]]),
-        Rows::F64(a) => format!("[{}, {}, {}]", a[[i, 0]], a[[i, 1]], a[[i, 2]]),
+        Rows::F32(a, _) => format!("[{}, {}, {}]", a[[i, 0]], a[[i, 1]], a[[i, 2]]),
+        Rows::F64(a, _) => format!("[{}, {}, {}]", a[[i, 0]], a[[i, 1]], a[[i, 2]]),
     }
 }
 

@@ -95,7 +95,9 @@ class RayMeshIntersector:
         return self._built
 
     def _rays(self, ray_origins, ray_directions):
-        """float64 origins and unit directions, checked."""
+        """float64 origins and directions, shapes checked (values are checked by the
+        engine: finite, non-zero directions). Directions are not normalized: no result
+        depends on their length."""
         o = np.asarray(ray_origins, dtype=np.float64)
         d = np.asarray(ray_directions, dtype=np.float64)
         if o.shape != d.shape:
@@ -106,13 +108,7 @@ class RayMeshIntersector:
             o, d = o.reshape((1, 3)), d.reshape((1, 3))
         if o.ndim != 2 or o.shape[1] != 3:
             raise ValueError(f"ray_origins: expected an N×3 array, found shape {o.shape}")
-        _check_finite(o, "ray_origins")
-        _check_finite(d, "ray_directions")
-        norm = np.sqrt((d * d).sum(axis=1))
-        zero = np.flatnonzero(norm == 0.0)
-        if len(zero):
-            raise ValueError(f"ray_directions[{zero[0]}]: zero-length direction")
-        return o, d / norm[:, None]
+        return o, d
 
     def _locations(self, o, d, index_ray, index_tri, t):
         """Hit points in float64: the ray meets the hit triangle's plane (as trimesh computes
@@ -172,8 +168,13 @@ class RayMeshIntersector:
             index_ray = np.zeros(0, dtype=np.int64)
             t = np.zeros(0, dtype=np.float32)
         elif multiple_hits:
-            index_ray, index_tri, t, _, _ = engine.intersect_all(
-                o - centre, d, t_min=_T_MIN, max_hits=max_hits, threads=self.threads
+            index_ray, index_tri, t, _, _ = _renamed(
+                engine.intersect_all,
+                o - centre,
+                d,
+                t_min=_T_MIN,
+                max_hits=max_hits,
+                threads=self.threads,
             )
             if len(index_ray):
                 # Depth-major order: rank of each hit within its ray, stable sort by rank.
@@ -183,7 +184,9 @@ class RayMeshIntersector:
                 order = np.argsort(depth, kind="stable")
                 index_ray, index_tri, t = index_ray[order], index_tri[order], t[order]
         else:
-            t_all, prim, _, _ = engine.intersect(o - centre, d, t_min=_T_MIN, threads=self.threads)
+            t_all, prim, _, _ = _renamed(
+                engine.intersect, o - centre, d, t_min=_T_MIN, threads=self.threads
+            )
             index_ray = np.flatnonzero(prim >= 0).astype(np.int64)
             index_tri = prim[index_ray]
             t = t_all[index_ray]
@@ -238,7 +241,7 @@ class RayMeshIntersector:
         engine, centre, _, _ = self._engine()
         if engine is None or len(o) == 0:
             return np.full(len(o), -1, dtype=np.int64)
-        return engine.intersect(o - centre, d, t_min=_T_MIN, threads=self.threads)[1]
+        return _renamed(engine.intersect, o - centre, d, t_min=_T_MIN, threads=self.threads)[1]
 
     def intersects_any(self, ray_origins, ray_directions, **kwargs):
         """Whether each ray hits the mesh.
@@ -256,7 +259,7 @@ class RayMeshIntersector:
         engine, centre, _, _ = self._engine()
         if engine is None or len(o) == 0:
             return np.zeros(len(o), dtype=bool)
-        return engine.occluded(o - centre, d, t_min=_T_MIN, threads=self.threads)
+        return _renamed(engine.occluded, o - centre, d, t_min=_T_MIN, threads=self.threads)
 
     def contains_points(self, points):
         """Whether each point is inside the mesh (crossing parity).
@@ -323,6 +326,19 @@ class RayMeshIntersector:
 
     def __deepcopy__(self, *args):
         return self.__copy__()
+
+
+def _renamed(call, *args, **kwargs):
+    """``call(*args, **kwargs)``, with the engine's argument names in error messages
+    changed to trimesh's (``origins[3]`` -> ``ray_origins[3]``)."""
+    try:
+        return call(*args, **kwargs)
+    except ValueError as e:
+        msg = str(e)
+        for ours, theirs in (("origins", "ray_origins"), ("directions", "ray_directions")):
+            if msg.startswith(ours):
+                raise ValueError(theirs + msg[len(ours) :]) from None
+        raise
 
 
 def _check_finite(a, name):

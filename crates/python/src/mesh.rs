@@ -51,6 +51,7 @@ use scanray::trace::accel::slab::TravRay;
 use scanray::trace::accel::triangle::RayPre;
 use scanray::trace::accel::{Accel, Hit32, Ray32};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Rays per work item: a multiple of the batch engine's 64-ray coherence groups, so the
 /// groups (which choose the traversal path, never a result) are those of one long batch.
@@ -297,6 +298,9 @@ struct RaySet<'a> {
     d: Rows<'a>,
     t_min: f32,
     t_max: f32,
+    /// The least bad row index seen (`usize::MAX`: none): every chunk is read, so this is
+    /// the first bad row whatever the thread count.
+    bad: AtomicUsize,
 }
 
 impl RaySet<'_> {
@@ -309,45 +313,90 @@ impl RaySet<'_> {
         Ray32::with_range(self.o.get(i), self.d.get(i), self.t_min, self.t_max)
     }
 
-    /// Rays `start..start + n`.
+    /// Rays `start..start + n`; the index of the first bad one (a non-finite coordinate
+    /// or a zero direction) is noted in `bad`. The layouts are matched once per chunk, so
+    /// the common ones (C-ordered float32 or float64) are read as flat slices.
     fn rays(&self, start: usize, n: usize) -> Vec<Ray32> {
-        (start..start + n).map(|i| self.ray(i)).collect()
+        #[inline(always)]
+        fn make(
+            start: usize,
+            n: usize,
+            (t_min, t_max): (f32, f32),
+            row: impl Fn(usize) -> ([f32; 3], [f32; 3]),
+        ) -> (Vec<Ray32>, Option<usize>) {
+            let mut out = Vec::with_capacity(n);
+            let mut ok = true;
+            for i in start..start + n {
+                let (o, d) = row(i);
+                ok &= o.iter().chain(&d).all(|c| c.is_finite()) & !d.iter().all(|&c| c == 0.0);
+                out.push(Ray32::with_range(o, d, t_min, t_max));
+            }
+            if ok {
+                return (out, None);
+            }
+            let bad = (start..start + n).find(|&i| {
+                let (o, d) = row(i);
+                !(o.iter().chain(&d).all(|c| c.is_finite()) && d.iter().any(|&c| c != 0.0))
+            });
+            (out, bad)
+        }
+        let t = (self.t_min, self.t_max);
+        let (rays, bad) = match (&self.o, &self.d) {
+            (Rows::F32(_, Some(o)), Rows::F32(_, Some(d))) => make(start, n, t, |i| {
+                (
+                    [o[3 * i], o[3 * i + 1], o[3 * i + 2]],
+                    [d[3 * i], d[3 * i + 1], d[3 * i + 2]],
+                )
+            }),
+            (Rows::F64(_, Some(o)), Rows::F64(_, Some(d))) => make(start, n, t, |i| {
+                (
+                    [o[3 * i] as f32, o[3 * i + 1] as f32, o[3 * i + 2] as f32],
+                    [d[3 * i] as f32, d[3 * i + 1] as f32, d[3 * i + 2] as f32],
+                )
+            }),
+            _ => make(start, n, t, |i| (self.o.get(i), self.d.get(i))),
+        };
+        if let Some(i) = bad {
+            self.bad.fetch_min(i, Ordering::Relaxed);
+        }
+        rays
     }
 
-    /// The first bad row, as an error message.
-    fn check(&self, parallel: bool) -> Result<(), String> {
-        let bad = |i: usize| -> bool {
-            let (o, d) = (self.o.get(i), self.d.get(i));
-            !(o.iter().chain(&d).all(|c| c.is_finite())) || d.iter().all(|&c| c == 0.0)
+    /// Notes the first bad row of the whole batch in `bad` (for the queries that read rays
+    /// one at a time).
+    fn check(&self, parallel: bool) {
+        let chunks = self.len().div_ceil(CHUNK);
+        let scan = |k: usize| {
+            let start = k * CHUNK;
+            self.rays(start, CHUNK.min(self.len() - start));
         };
-        let n = self.len();
-        let first = if parallel {
-            (0..n)
-                .into_par_iter()
-                .with_min_len(CHUNK)
-                .find_first(|&i| bad(i))
+        if parallel {
+            (0..chunks).into_par_iter().for_each(scan);
         } else {
-            (0..n).find(|&i| bad(i))
-        };
-        match first {
-            None => Ok(()),
-            Some(i) => {
-                let (o, d) = (self.o.get(i), self.d.get(i));
-                Err(if !o.iter().all(|c| c.is_finite()) {
-                    format!("origins[{i}]: not finite in float32: {}", fmt3(&self.o, i))
-                } else if !d.iter().all(|c| c.is_finite()) {
-                    format!(
-                        "directions[{i}]: not finite in float32: {}",
-                        fmt3(&self.d, i)
-                    )
-                } else {
-                    format!(
-                        "directions[{i}]: zero-length direction: {}",
-                        fmt3(&self.d, i)
-                    )
-                })
-            }
+            (0..chunks).for_each(scan);
         }
+    }
+
+    /// The first bad row noted, as an error message.
+    fn error(&self) -> Result<(), String> {
+        let i = self.bad.load(Ordering::Relaxed);
+        if i == usize::MAX {
+            return Ok(());
+        }
+        let (o, d) = (self.o.get(i), self.d.get(i));
+        Err(if !o.iter().all(|c| c.is_finite()) {
+            format!("origins[{i}]: not finite in float32: {}", fmt3(&self.o, i))
+        } else if !d.iter().all(|c| c.is_finite()) {
+            format!(
+                "directions[{i}]: not finite in float32: {}",
+                fmt3(&self.d, i)
+            )
+        } else {
+            format!(
+                "directions[{i}]: zero-length direction: {}",
+                fmt3(&self.d, i)
+            )
+        })
     }
 }
 
@@ -557,7 +606,9 @@ impl Mesh {
         })
     }
 
-    /// Checks a query's inputs and runs `f(rays, parallel)` with the GIL released.
+    /// Checks a query's inputs and runs `f(rays, parallel)` with the GIL released; rows are
+    /// checked first (`precheck`, for queries that read rays one by one with
+    /// [`RaySet::ray`]) or while `f` reads them through [`RaySet::rays`].
     #[allow(clippy::too_many_arguments)]
     fn query<'py, R: Send>(
         &self,
@@ -567,6 +618,7 @@ impl Mesh {
         t_min: f64,
         t_max: f64,
         threads: Option<i64>,
+        precheck: bool,
         f: impl FnOnce(&Accel, &RaySet<'_>, bool) -> R + Send,
     ) -> PyResult<R> {
         let (o, d) = (
@@ -580,6 +632,7 @@ impl Mesh {
             d: d.rows(),
             t_min,
             t_max,
+            bad: AtomicUsize::new(usize::MAX),
         };
         if set.o.len() != set.d.len() {
             return Err(PyValueError::new_err(format!(
@@ -591,8 +644,12 @@ impl Mesh {
         let accel = &self.accel;
         py.allow_threads(|| {
             on_pool(threads, |parallel| {
-                set.check(parallel)?;
-                Ok::<R, String>(f(accel, &set, parallel))
+                if precheck {
+                    set.check(parallel);
+                    set.error()?;
+                }
+                let r = f(accel, &set, parallel);
+                set.error().map(|()| r)
             })
             .and_then(|r| r)
         })
@@ -792,42 +849,48 @@ impl Mesh {
         Arr1<'py, f32>,
         Arr1<'py, f32>,
     )> {
-        let hits = self.query(
+        let (t, prim, u, v) = self.query(
             py,
             origins,
             directions,
             t_min,
             t_max,
             threads,
+            false,
             |a, set, par| {
-                let mut hits = vec![Hit32::MISS; set.len()];
-                chunked(&mut hits, par, |k, out| {
-                    let h = a.intersect_serial(&set.rays(k * CHUNK, out.len()));
-                    out.copy_from_slice(&h);
-                });
-                hits
+                let n = set.len();
+                let (mut t, mut prim, mut u, mut v) =
+                    (vec![0f32; n], vec![0i64; n], vec![0f32; n], vec![0f32; n]);
+                // Each chunk's hits go straight into the four output columns.
+                let work =
+                    |k: usize, t: &mut [f32], p: &mut [i64], u: &mut [f32], v: &mut [f32]| {
+                        let hits = a.intersect_serial(&set.rays(k * CHUNK, t.len()));
+                        for (j, h) in hits.iter().enumerate() {
+                            (t[j], p[j], u[j], v[j]) = if h.is_hit() {
+                                (h.t, i64::from(h.prim), h.u, h.v)
+                            } else {
+                                (f32::INFINITY, -1, 0.0, 0.0)
+                            };
+                        }
+                    };
+                if par {
+                    t.par_chunks_mut(CHUNK)
+                        .zip(prim.par_chunks_mut(CHUNK))
+                        .zip(u.par_chunks_mut(CHUNK))
+                        .zip(v.par_chunks_mut(CHUNK))
+                        .enumerate()
+                        .for_each(|(k, (((t, p), u), v))| work(k, t, p, u, v));
+                } else {
+                    t.chunks_mut(CHUNK)
+                        .zip(prim.chunks_mut(CHUNK))
+                        .zip(u.chunks_mut(CHUNK))
+                        .zip(v.chunks_mut(CHUNK))
+                        .enumerate()
+                        .for_each(|(k, (((t, p), u), v))| work(k, t, p, u, v));
+                }
+                (t, prim, u, v)
             },
         )?;
-        let n = hits.len();
-        let (mut t, mut prim, mut u, mut v) = (
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-        );
-        for h in &hits {
-            if h.is_hit() {
-                t.push(h.t);
-                prim.push(i64::from(h.prim));
-                u.push(h.u);
-                v.push(h.v);
-            } else {
-                t.push(f32::INFINITY);
-                prim.push(-1);
-                u.push(0.0);
-                v.push(0.0);
-            }
-        }
         Ok((
             PyArray1::from_vec(py, t),
             PyArray1::from_vec(py, prim),
@@ -860,6 +923,7 @@ impl Mesh {
             t_min,
             t_max,
             threads,
+            false,
             |a, set, par| {
                 let mut occ = vec![false; set.len()];
                 chunked(&mut occ, par, |k, out| {
@@ -931,6 +995,7 @@ impl Mesh {
             t_min,
             t_max,
             threads,
+            true,
             |a, set, par| {
                 map_chunks(set.len(), par, |start, n| {
                     let (mut stack, mut hits, mut rays) = (Vec::new(), Vec::new(), Vec::new());
@@ -993,6 +1058,7 @@ impl Mesh {
             t_min,
             t_max,
             threads,
+            true,
             |a, set, par| {
                 let mut counts = vec![0i64; set.len()];
                 chunked(&mut counts, par, |k, out| {

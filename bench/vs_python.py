@@ -159,6 +159,19 @@ def fill_cases():
 SECTIONS = {"draw": draw_cases, "fill": fill_cases}
 
 
+def rays_cases():
+    """scanray.Mesh and scanray.ray vs embreex and trimesh: bench/vs_python_rays.py's cases."""
+    import os
+
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from vs_python_rays import rays_cases as cases
+
+    return cases()
+
+
+SECTIONS["rays"] = rays_cases
+
+
 def run(sections, repeats):
     rows = []
     for name in sections:

@@ -724,3 +724,17 @@ def test_load_errors(tmp_path):
     with pytest.raises(ValueError) as e:
         scanray.Mesh.load(stl)
     assert "unknown mesh format" in one_line(e)
+
+
+def test_docstring_examples():
+    import doctest
+
+    import scanray.ray
+
+    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    finder = doctest.DocTestFinder()
+    for obj, name in ((scanray.Mesh, "Mesh"), (scanray.ray, "scanray.ray")):
+        for test in finder.find(obj, name, globs={}):
+            runner.run(test)
+    result = runner.summarize(verbose=False)
+    assert result.attempted >= 5 and result.failed == 0

@@ -13,7 +13,7 @@
 //! - every hit ([`all_hits`]) and hit counts ([`count_hits`]): a depth-first traversal of the
 //!   same BVH that culls nothing the ray enters in `(t_min, t_max)` (no closest-hit
 //!   shrinking) and collects every triangle the watertight kernel
-//!   ([`Tri8::intersect`]) hits, then keeps the hits that pass the tie rule below, sorted by
+//!   ([`Tri8::intersect`](scanray::trace::accel::triangle::Tri8::intersect)) hits, then keeps the hits that pass the tie rule below, sorted by
 //!   `(t, triangle)`.
 //!
 //! The tie rule (for every-hit queries only): a ray that meets a triangle exactly on its

@@ -13,8 +13,8 @@
 //! - every hit ([`all_hits`]) and hit counts ([`count_hits`]): a depth-first traversal of the
 //!   same BVH that culls nothing the ray enters in `(t_min, t_max)` (no closest-hit
 //!   shrinking) and collects every triangle the watertight kernel
-//!   ([`Tri8::intersect`](scanray::trace::accel::triangle::Tri8::intersect)) hits, then keeps the hits that pass the tie rule below, sorted by
-//!   `(t, triangle)`.
+//!   ([`Tri8::intersect`](scanray::trace::accel::triangle::Tri8::intersect)) hits, then
+//!   keeps the hits that pass the tie rule below, sorted by `(t, triangle)`.
 //!
 //! The tie rule (for every-hit queries only): a ray that meets a triangle exactly on its
 //! boundary counts as if it were moved by an infinitesimal `(ε, ε²)` in the watertight

@@ -19,3 +19,9 @@ from ._scanray import Canvas
 
 __all__ = ["Canvas", "draw", "svg", "trace"]
 __version__ = "0.1.0"
+
+# Ray queries on numpy arrays (scanray.Mesh) and the trimesh drop-in (scanray.ray).
+from . import ray  # noqa: E402
+from .mesh import Mesh  # noqa: E402
+
+__all__ += ["Mesh", "ray"]

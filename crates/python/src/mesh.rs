@@ -10,25 +10,13 @@
 //! - closest hit ([`Accel::intersect_serial`] per chunk) and any hit
 //!   ([`Accel::occluded_serial`]): exactly the library's batch queries, so the results equal
 //!   `scanray rays` bit for bit;
-//! - every hit ([`all_hits`]) and hit counts ([`count_hits`]): a depth-first traversal of the
-//!   same BVH that culls nothing the ray enters in `(t_min, t_max)` (no closest-hit
-//!   shrinking) and collects every triangle the watertight kernel
-//!   ([`Tri8::intersect`](scanray::trace::accel::triangle::Tri8::intersect)) hits, then
-//!   keeps the hits that pass the tie rule below, sorted by `(t, triangle)`.
-//!
-//! The tie rule (for every-hit queries only): a ray that meets a triangle exactly on its
-//! boundary counts as if it were moved by an infinitesimal `(ε, ε²)` in the watertight
-//! test's sheared frame (symbolic perturbation, Edelsbrunner and Mücke 1990). An edge
-//! function that is exactly 0 takes the sign of its derivative in that direction: first
-//! `∂/∂x`, then `∂/∂y` (a rasterizer's top-left rule). The perturbed ray passes through no
-//! edge or vertex, so a crossing through an edge shared by two triangles hits exactly one
-//! of them, a crossing through a vertex exactly one triangle of its fan, and a ray grazing
-//! a silhouette edge meets both triangles or neither: parity (inside/outside) is exact.
-//! Exactness: the edge functions' signs are exact for the projected vertices (f64 products
-//! of f32 values), the derivatives are differences of f32 coordinates (exact in sign), and
-//! every triangle sharing a vertex projects it to the same point (same operations), so the
-//! rule is consistent across the mesh. The closest- and any-hit queries keep the kernel's
-//! inclusive edges (a ray through a shared edge reports one of the two triangles).
+//! - every hit ([`Accel::all_hits`]) and hit counts ([`Accel::count_hits`]): the trace
+//!   crate's every-hit traversal, which culls nothing the ray enters in `(t_min, t_max)` and
+//!   counts a ray through a shared edge or vertex once, by a tie rule (a symbolic
+//!   perturbation of the ray in the watertight test's sheared frame, Edelsbrunner and
+//!   Mücke 1990), so inside/outside parity is exact. The closest- and any-hit queries keep
+//!   the kernel's inclusive edges (a ray through a shared edge reports one of the two
+//!   triangles).
 //!
 //! Invariants: no input crashes the interpreter (every problem is a `TypeError`,
 //! `ValueError` or `OSError` with a one-line message naming the argument and row), and
@@ -45,11 +33,7 @@ use pyo3::exceptions::{
 };
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use scanray::trace::accel::bvh8::{leaf_range, Bvh8, LEAF};
-use scanray::trace::accel::simd::Scalar8;
-use scanray::trace::accel::slab::TravRay;
-use scanray::trace::accel::triangle::RayPre;
-use scanray::trace::accel::{Accel, Hit32, Ray32};
+use scanray::trace::{f32_down, f32_up, Accel, Ray32};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -239,33 +223,6 @@ fn face_rows(obj: &Bound<'_, PyAny>, nv: usize) -> PyResult<Vec<[u32; 3]>> {
     Ok(out)
 }
 
-/// The largest f32 not above `x` (finite or infinite `x`, not NaN).
-fn f32_down(x: f64) -> f32 {
-    let y = x as f32;
-    if f64::from(y) <= x {
-        y
-    } else if y == f32::INFINITY {
-        f32::MAX
-    } else {
-        next_toward_neg(y)
-    }
-}
-
-/// The least f32 not below `x`.
-fn f32_up(x: f64) -> f32 {
-    -f32_down(-x)
-}
-
-fn next_toward_neg(y: f32) -> f32 {
-    if y == 0.0 {
-        -f32::from_bits(1)
-    } else if y > 0.0 {
-        f32::from_bits(y.to_bits() - 1)
-    } else {
-        f32::from_bits(y.to_bits() + 1)
-    }
-}
-
 /// The ray interval `(t_min, t_max)` in f32 with the same meaning as the f64 one for every
 /// f32 `t`: `t > t_min ⇔ t > ⌊t_min⌋` and `t < t_max ⇔ t < ⌈t_max⌉` (rounded outward).
 fn interval(t_min: f64, t_max: f64) -> PyResult<(f32, f32)> {
@@ -421,127 +378,6 @@ fn on_pool<R: Send>(threads: Option<usize>, f: impl FnOnce(bool) -> R + Send) ->
             Ok(pool.install(|| f(true)))
         }
     }
-}
-
-// ---------------------------------------------------------------------------------------
-// Every-hit traversal
-// ---------------------------------------------------------------------------------------
-
-/// A vertex in the sheared frame of `pre`: exactly the watertight kernel's operations
-/// (`(p − o) − s·z`, no fused multiply-add), so the coordinates are bit-identical to the
-/// ones its edge functions used.
-#[inline]
-fn project(pre: &RayPre, p: [f32; 3]) -> [f32; 2] {
-    let [kx, ky, kz] = pre.k;
-    let z = p[kz] - pre.ok[2];
-    [
-        (p[kx] - pre.ok[0]) - pre.s[0] * z,
-        (p[ky] - pre.ok[1]) - pre.s[1] * z,
-    ]
-}
-
-/// The sign of the edge function `x.x·y.y − x.y·y.x` at the ray moved by `(ε, ε²)`:
-/// exact (the f64 products of f32 values are exact, and so is the sign of their
-/// difference); when the edge passes exactly through the ray, the sign of its derivative
-/// `δx·(x.y − y.y) + δy·(y.x − x.x)`, first in x, then in y. 0 only for a zero-length
-/// projected edge.
-#[inline]
-fn perturbed_sign(x: [f32; 2], y: [f32; 2]) -> i32 {
-    let e = f64::from(x[0]) * f64::from(y[1]) - f64::from(x[1]) * f64::from(y[0]);
-    let s = |v: f64| (v > 0.0) as i32 - (v < 0.0) as i32;
-    if e != 0.0 {
-        return s(e);
-    }
-    let dx = x[1] - y[1];
-    if dx != 0.0 {
-        return s(f64::from(dx));
-    }
-    s(f64::from(y[0] - x[0]))
-}
-
-/// True when the tie rule keeps a hit the kernel reported on triangle `a, b, c`: the
-/// perturbed ray lies strictly inside it (all three perturbed edge signs equal).
-#[inline]
-fn keeps(pre: &RayPre, a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> bool {
-    let (pa, pb, pc) = (project(pre, a), project(pre, b), project(pre, c));
-    // The kernel's f32 edge functions (U for edge b–c, V for c–a, W for a–b): when none is
-    // 0, their signs are exact and, the kernel having accepted the hit, equal.
-    let u = pc[0] * pb[1] - pc[1] * pb[0];
-    let v = pa[0] * pc[1] - pa[1] * pc[0];
-    let w = pb[0] * pa[1] - pb[1] * pa[0];
-    if u != 0.0 && v != 0.0 && w != 0.0 {
-        return true;
-    }
-    let s = [
-        perturbed_sign(pc, pb),
-        perturbed_sign(pa, pc),
-        perturbed_sign(pb, pa),
-    ];
-    s == [1, 1, 1] || s == [-1, -1, -1]
-}
-
-/// Visits every triangle hit (tie rule applied) of `ray` in `bvh`, in traversal order.
-#[inline]
-fn for_each_hit(bvh: &Bvh8, ray: &Ray32, stack: &mut Vec<u32>, mut f: impl FnMut(Hit32)) {
-    let (Some(root), Some(tr)) = (bvh.root, TravRay::new(ray)) else {
-        return;
-    };
-    let pre = RayPre::new(tr.org, ray.dir);
-    stack.clear();
-    stack.push(root);
-    while let Some(r) = stack.pop() {
-        if r & LEAF == 0 {
-            let n = &bvh.nodes[r as usize];
-            let (mut m, _) = n.test::<Scalar8>(&tr, ray.t_min, ray.t_max);
-            while m != 0 {
-                let i = m.trailing_zeros() as usize;
-                m &= m - 1;
-                stack.push(n.child[i]);
-            }
-        } else {
-            for p in &bvh.tris[leaf_range(r)] {
-                let (mut m, ts, us, vs) = p.intersect::<Scalar8>(&pre, ray.t_min, ray.t_max);
-                while m != 0 {
-                    let i = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    // Unused lanes repeat lane 0 with no id.
-                    if p.prim[i] == u32::MAX
-                        || !keeps(&pre, p.vertex(i, 0), p.vertex(i, 1), p.vertex(i, 2))
-                    {
-                        continue;
-                    }
-                    f(Hit32 {
-                        t: ts[i],
-                        prim: p.prim[i],
-                        u: us[i],
-                        v: vs[i],
-                    });
-                }
-            }
-        }
-    }
-}
-
-/// Every hit of `ray` (tie rule applied), sorted by `(t, triangle)`, at most `max_hits`
-/// (the nearest), appended to `out`.
-pub fn all_hits(
-    bvh: &Bvh8,
-    ray: &Ray32,
-    max_hits: usize,
-    stack: &mut Vec<u32>,
-    out: &mut Vec<Hit32>,
-) {
-    let start = out.len();
-    for_each_hit(bvh, ray, stack, |h| out.push(h));
-    out[start..].sort_unstable_by(|a, b| a.t.total_cmp(&b.t).then(a.prim.cmp(&b.prim)));
-    out.truncate(start + max_hits.min(out.len() - start));
-}
-
-/// The number of hits of `ray` (tie rule applied).
-pub fn count_hits(bvh: &Bvh8, ray: &Ray32, stack: &mut Vec<u32>) -> usize {
-    let mut n = 0;
-    for_each_hit(bvh, ray, stack, |_| n += 1);
-    n
 }
 
 // ---------------------------------------------------------------------------------------
@@ -998,9 +834,9 @@ impl Mesh {
             true,
             |a, set, par| {
                 map_chunks(set.len(), par, |start, n| {
-                    let (mut stack, mut hits, mut rays) = (Vec::new(), Vec::new(), Vec::new());
+                    let (mut hits, mut rays) = (Vec::new(), Vec::new());
                     for i in start..start + n {
-                        all_hits(a.wide(), &set.ray(i), max_hits, &mut stack, &mut hits);
+                        a.all_hits(&set.ray(i), max_hits, &mut hits);
                         rays.resize(hits.len(), i as i64);
                     }
                     (rays, hits)
@@ -1062,9 +898,8 @@ impl Mesh {
             |a, set, par| {
                 let mut counts = vec![0i64; set.len()];
                 chunked(&mut counts, par, |k, out| {
-                    let mut stack = Vec::new();
                     for (j, c) in out.iter_mut().enumerate() {
-                        *c = count_hits(a.wide(), &set.ray(k * CHUNK + j), &mut stack) as i64;
+                        *c = a.count_hits(&set.ray(k * CHUNK + j)) as i64;
                     }
                 });
                 counts

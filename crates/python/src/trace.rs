@@ -14,9 +14,9 @@ use numpy::{IntoPyArray, PyArray3, PyReadonlyArray3};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use scanray::scene::SceneError;
-use scanray::trace::{render, RenderOptions};
-use scanray::trace::Scene as TraceScene;
 use scanray::trace::DVec3;
+use scanray::trace::Scene as TraceScene;
+use scanray::trace::{render, RenderOptions};
 use std::path::PathBuf;
 
 fn scene_error(e: SceneError) -> PyErr {

@@ -105,7 +105,7 @@ pub use ray::{Hit, Ray, Surface};
 pub use render::{
     render, render_pixel, validate, Image, ProgressFn, RenderOptions, RenderStats, TILE_SIZE,
 };
-pub use robust::offset_ray_origin;
+pub use robust::{f32_down, f32_up, offset_ray_origin};
 pub use sample::SamplePattern;
 pub use scene::{Camera, ImageSettings, Light, Material, Object, Scene, World};
 pub use shade::{reflect, refract, Tracer};

@@ -33,6 +33,9 @@ thread_local! {
         std::cell::RefCell::new(Vec::with_capacity(STACK));
     static ONE_RAY_ANY_STACK: std::cell::RefCell<Vec<u32>> =
         std::cell::RefCell::new(Vec::with_capacity(STACK));
+    /// Stack of the every-hit query (it culls nothing, so it may grow past `STACK`).
+    static ALL_HITS_STACK: std::cell::RefCell<Vec<u32>> =
+        std::cell::RefCell::new(Vec::with_capacity(STACK));
 }
 
 /// Why a mesh cannot be built.
@@ -261,6 +264,25 @@ impl Accel {
     /// Bounds of all triangles (`None` for an empty mesh).
     pub fn bounds(&self) -> Option<([f32; 3], [f32; 3])> {
         self.bounds.map(|b| (b.min.to_array(), b.max.to_array()))
+    }
+
+    /// Every hit of `ray` in its open interval `(t_min, t_max)`, each surface crossing
+    /// once: a ray through an edge or vertex shared by several triangles counts for exactly
+    /// one of them (see the tie rule in `accel/bvh8/all_hits.rs`). Hits are appended to
+    /// `out` sorted by `(t, prim)`, at most `max_hits` of them (the nearest).
+    pub fn all_hits(&self, ray: &Ray32, max_hits: usize, out: &mut Vec<Hit32>) {
+        let start = out.len();
+        ALL_HITS_STACK.with_borrow_mut(|st| self.wide.for_each_hit(ray, st, |h| out.push(h)));
+        out[start..].sort_unstable_by(|a, b| a.t.total_cmp(&b.t).then(a.prim.cmp(&b.prim)));
+        out.truncate(start + max_hits.min(out.len() - start));
+    }
+
+    /// The number of surface crossings of `ray` in `(t_min, t_max)`, under the same tie
+    /// rule as [`Accel::all_hits`], so its parity is exact for closed meshes.
+    pub fn count_hits(&self, ray: &Ray32) -> usize {
+        let mut n = 0;
+        ALL_HITS_STACK.with_borrow_mut(|st| self.wide.for_each_hit(ray, st, |_| n += 1));
+        n
     }
 
     /// Closest hit of one ray (SIMD node and triangle tests).

@@ -6,6 +6,7 @@
 //! - [`node`]: the node layout, the leaf encoding of child references, and [`Bvh8`].
 //! - [`collapse`]: binary tree → eight-wide tree (SAH-optimal or greedy).
 //! - [`traverse`]: one-ray closest-hit and any-hit traversal.
+//! - [`all_hits`]: every hit of a ray, each crossing once (a tie rule on shared edges).
 //! - [`stream`]: the same traversals with several rays interleaved.
 //! - [`dispatch`]: the batch entry points, run with the best lane backend the CPU has.
 //! - [`work`]: work counts of the closest-hit traversal, for profiling.
@@ -16,6 +17,7 @@
 //! operations in the same order (no fused multiply-add), so all of them, and the one-ray
 //! and interleaved traversals, return bit-identical results.
 
+mod all_hits;
 mod collapse;
 mod dispatch;
 mod node;

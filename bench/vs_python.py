@@ -195,6 +195,7 @@ def run(sections, repeats):
             else:
                 line += f" {'-':>12} {'-':>10}"
         print(line)
+    return rows
 
 
 def main():
@@ -202,7 +203,17 @@ def main():
     ap.add_argument("--quick", action="store_true", help="2 repeats instead of 5")
     ap.add_argument("--section", action="append", choices=sorted(SECTIONS))
     args = ap.parse_args()
-    run(args.section or list(SECTIONS), 2 if args.quick else REPEATS)
+    rows = run(args.section or list(SECTIONS), 2 if args.quick else REPEATS)
+    if not args.quick and not args.section:
+        import os
+
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import results
+
+        results.save("python", ".venv/bin/python bench/vs_python.py", {"rows": [
+            dict(section=sec, case=case, scanray_ns=t["scanray"] * 1e9, peer=p,
+                 peer_ns=t[p] * 1e9, headline=(sec == "draw" and p == "skimage"))
+            for sec, case, t in rows for p in sorted(t) if p != "scanray"]})
 
 
 if __name__ == "__main__":

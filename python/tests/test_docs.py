@@ -27,6 +27,17 @@ def test_docs_python_md_code_blocks_run(root, monkeypatch):
     assert env["img"].shape == (64, 64, 3)
 
 
+def test_readme_python_block_runs(root, monkeypatch):
+    blocks = python_blocks(root / "README.md")
+    assert len(blocks) == 1
+    monkeypatch.chdir(root)
+    env = {}
+    exec(compile(blocks[0], "README.md", "exec"), env)
+    assert env["img"].shape == (120, 160, 3)
+    assert env["rr"].size > 0 and abs(env["cov"].sum() - 19.5) < 1e-6
+    assert env["prim"].shape == (1,)
+
+
 @pytest.mark.parametrize("mod", [scanray.draw, scanray.svg, scanray.trace])
 def test_docstring_examples(mod):
     res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)

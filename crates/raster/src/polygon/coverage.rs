@@ -71,6 +71,17 @@ struct FloatEdge {
     px: f64,
     winding: i32,
     pw: i32,
+    /// The edge's index in the current band's top order.
+    top: u32,
+}
+
+/// A crossing inside a band: at parameter `t` (of the band's height), between the edges with
+/// top-order indices `a` (left at the top) and `b`.
+#[derive(Debug, Clone, Copy)]
+struct Cut {
+    t: f64,
+    a: u32,
+    b: u32,
 }
 
 impl FloatEdge {
@@ -174,8 +185,18 @@ pub struct CoverageRasterizer {
     by_top: Vec<u32>,
     /// The active edges, ordered left to right in the current band.
     active: Vec<FloatEdge>,
-    /// The crossing parameters that cut the current band.
-    cuts: Vec<f64>,
+    /// The crossings that cut the current band.
+    cuts: Vec<Cut>,
+    /// Scratch of the crossing enumeration: top-order indices sorted by x at the bottom.
+    perm: Vec<u32>,
+    /// The current position of each top-order index.
+    pos: Vec<u32>,
+    /// `pre[i]`: the winding sum of the active edges before position `i`.
+    pre: Vec<i64>,
+    /// The position ranges of the crossings at one parameter.
+    ranges: Vec<(u32, u32)>,
+    /// Work units of the sweeps so far (see [`CoverageRasterizer::work_units`]).
+    work: u64,
     cells: RowAcc,
 }
 
@@ -183,6 +204,15 @@ impl CoverageRasterizer {
     /// A new rasterizer with empty buffers.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// The sweep's work units since this rasterizer was made: per band, one per active edge
+    /// and one per crossing found in it, plus one per edge re-sorted at a crossing. A
+    /// complexity probe for tests (it grows with bands × active edges + crossings, never
+    /// with crossings × edges); not a stable interface.
+    #[doc(hidden)]
+    pub fn work_units(&self) -> u64 {
+        self.work
     }
 
     /// Streams the coverage of the polygon over `clip` as runs, row by row in increasing
@@ -295,6 +325,7 @@ impl CoverageRasterizer {
                             px: 0.0,
                             winding,
                             pw: 0,
+                            top: 0,
                         });
                     }
                 }
@@ -454,42 +485,124 @@ impl CoverageRasterizer {
         insertion_sort_by(&mut self.active, |a, b| {
             a.xa < b.xa || (a.xa == b.xa && a.xb < b.xb)
         });
-        if !self.active.windows(2).any(|p| p[0].xb > p[1].xb) {
+        for (i, a) in self.active.iter_mut().enumerate() {
+            a.top = i as u32;
+        }
+        // The crossings are the inverted pairs: an insertion sort of the top order by x at
+        // the bottom moves each edge left past exactly the edges it crosses, so listing the
+        // pairs as it goes costs O(A + crossings) instead of testing all A² pairs.
+        self.cuts.clear();
+        let n = self.active.len();
+        self.perm.clear();
+        self.perm.extend(0..n as u32);
+        for i in 1..n {
+            let cur = self.perm[i];
+            let q = &self.active[cur as usize];
+            let mut j = i;
+            while j > 0 {
+                let prev = self.perm[j - 1];
+                let p = &self.active[prev as usize];
+                if p.xb <= q.xb {
+                    break;
+                }
+                let da = q.xa - p.xa;
+                let db = p.xb - q.xb;
+                let t = da / (da + db);
+                if t > 0.0 && t < 1.0 {
+                    self.cuts.push(Cut { t, a: prev, b: cur });
+                }
+                self.perm[j] = prev;
+                j -= 1;
+            }
+            self.perm[j] = cur;
+        }
+        self.work += (n + self.cuts.len()) as u64;
+        if self.cuts.is_empty() {
             self.assign(ya, rule, wf);
             return;
         }
-        self.cuts.clear();
-        let n = self.active.len();
-        for i in 0..n {
-            let p = self.active[i];
-            for q in &self.active[i + 1..] {
-                if p.xb > q.xb {
-                    let da = q.xa - p.xa;
-                    let db = p.xb - q.xb;
-                    let t = da / (da + db);
-                    if t > 0.0 && t < 1.0 {
-                        self.cuts.push(t);
-                    }
-                }
-            }
+        self.cuts
+            .sort_unstable_by(|a, b| a.t.partial_cmp(&b.t).unwrap_or(std::cmp::Ordering::Equal));
+        // The top order's piece, then one piece per distinct crossing parameter. Only the
+        // edges between a crossing pair can change order or weight at it: each such range
+        // is re-sorted at the piece's middle and re-assigned from the winding sum before it,
+        // which is unchanged (module docs, cost).
+        self.assign(ya, rule, wf);
+        self.pos.clear();
+        self.pos.extend(0..n as u32);
+        self.pre.clear();
+        self.pre.push(0);
+        let mut acc = 0i64;
+        for a in &self.active {
+            acc += a.winding as i64;
+            self.pre.push(acc);
         }
-        self.cuts.push(0.0);
-        self.cuts.push(1.0);
-        insertion_sort_by(&mut self.cuts, |a, b| a < b);
-        self.cuts.dedup();
-        for c in 0..self.cuts.len() - 1 {
-            let (ta, tb) = (self.cuts[c], self.cuts[c + 1]);
-            let y = if ta == 0.0 { ya } else { ya + (yb - ya) * ta };
-            self.advance_rows(y, row, wf, fin);
-            // Order the piece by x at its middle (no two edges cross inside it). The first
-            // piece keeps the band's order at its top: no crossing comes before it ends.
-            if c > 0 {
-                let tm = 0.5 * (ta + tb);
-                insertion_sort_by(&mut self.active, |a, b| {
-                    a.xa + (a.xb - a.xa) * tm < b.xa + (b.xb - b.xa) * tm
-                });
+        let mut g = 0;
+        while g < self.cuts.len() {
+            let ta = self.cuts[g].t;
+            let mut h = g + 1;
+            while h < self.cuts.len() && self.cuts[h].t == ta {
+                h += 1;
             }
-            self.assign(y, rule, wf);
+            let tb = if h < self.cuts.len() {
+                self.cuts[h].t
+            } else {
+                1.0
+            };
+            let y = ya + (yb - ya) * ta;
+            self.advance_rows(y, row, wf, fin);
+            let tm = 0.5 * (ta + tb);
+            self.ranges.clear();
+            for c in &self.cuts[g..h] {
+                let (pa, pb) = (self.pos[c.a as usize], self.pos[c.b as usize]);
+                self.ranges.push((pa.min(pb), pa.max(pb)));
+            }
+            self.ranges.sort_unstable();
+            let mut r = 0;
+            while r < self.ranges.len() {
+                let (lo, mut hi) = self.ranges[r];
+                r += 1;
+                while r < self.ranges.len() && self.ranges[r].0 <= hi {
+                    hi = hi.max(self.ranges[r].1);
+                    r += 1;
+                }
+                self.resort_range(lo as usize, hi as usize + 1, y, tm, rule, wf);
+            }
+            g = h;
+        }
+    }
+
+    /// Re-sorts the active edges at positions `lo..hi` by x at parameter `tm` of the band,
+    /// then gives them their boundary weights from the winding sum before `lo` (as
+    /// [`CoverageRasterizer::assign`] does for the whole list), starting changed pieces at
+    /// `y`. Keeps `pos` (top-order index → position) and `pre` (winding sums) current.
+    fn resort_range(&mut self, lo: usize, hi: usize, y: f64, tm: f64, rule: FillRule, wf: f64) {
+        self.work += (hi - lo) as u64;
+        let range = &mut self.active[lo..hi];
+        insertion_sort_by(range, |a, b| {
+            a.xa + (a.xb - a.xa) * tm < b.xa + (b.xb - b.xa) * tm
+        });
+        let mask: i64 = match rule {
+            FillRule::NonZero => !0,
+            FillRule::EvenOdd => 1,
+        };
+        let mut wind = self.pre[lo];
+        let mut inside = wind & mask != 0;
+        for (k, a) in self.active[lo..hi].iter_mut().enumerate() {
+            self.pos[a.top as usize] = (lo + k) as u32;
+            wind += a.winding as i64;
+            self.pre[lo + k + 1] = wind;
+            let now = wind & mask != 0;
+            let w = now as i32 - inside as i32;
+            inside = now;
+            if a.pw != w {
+                a.flush(y, &mut self.cells, wf);
+                if a.pw == 0 {
+                    a.py = y;
+                    a.px = a.x_at(y);
+                }
+                a.pw = w;
+            }
         }
     }
 

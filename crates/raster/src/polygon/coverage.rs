@@ -53,6 +53,11 @@ use super::edge_table::{snap, MAX_SNAPPED, SUBPIXEL};
 use super::FillRule;
 use crate::{canvas::MAX_PIXELS, RasterError, Rect};
 
+/// The most edge-band steps (bands × active edges, summed over the bands) one exact
+/// coverage sweep may take; beyond it the sweep fails before any output. At this limit a
+/// sweep takes on the order of a second.
+pub const MAX_SWEEP_WORK: u64 = 1 << 26;
+
 /// An edge in clip-local pixel-edge coordinates (the clip's top-left pixel square is
 /// `[0,1]²`, `y0 < y1`) with its sweep state: its x at the current band's top and bottom,
 /// and its pending piece, the part from `py` (where x is `px`) down to the sweep line not
@@ -71,17 +76,6 @@ struct FloatEdge {
     px: f64,
     winding: i32,
     pw: i32,
-    /// The edge's index in the current band's top order.
-    top: u32,
-}
-
-/// A crossing inside a band: at parameter `t` (of the band's height), between the edges with
-/// top-order indices `a` (left at the top) and `b`.
-#[derive(Debug, Clone, Copy)]
-struct Cut {
-    t: f64,
-    a: u32,
-    b: u32,
 }
 
 impl FloatEdge {
@@ -118,6 +112,39 @@ impl FloatEdge {
             self.px = x;
         }
     }
+}
+
+impl FloatEdge {
+    /// Gives the edge boundary weight `w` from `y` on (in the current row, below its top):
+    /// a changed weight accumulates the pending piece down to `y` and starts a new one there.
+    #[inline(always)]
+    fn set_weight(&mut self, w: i32, y: f64, cells: &mut RowAcc, wf: f64) {
+        if self.pw != w {
+            self.flush(y, cells, wf);
+            if self.pw == 0 {
+                self.py = y;
+                self.px = self.x_at(y);
+            }
+            self.pw = w;
+        }
+    }
+}
+
+/// A crossing inside a band: at parameter `t` (of the band's height), between the edges at
+/// top-order positions `a` (left at the top) and `b`.
+#[derive(Debug, Clone, Copy)]
+struct Cut {
+    t: f64,
+    a: u32,
+    b: u32,
+}
+
+/// A crossing seen from one of its edges: at parameter `t` the winding sum on the edge's
+/// left changes by `d`.
+#[derive(Debug, Clone, Copy)]
+struct Hit {
+    t: f64,
+    d: i32,
 }
 
 /// One piece of a coverage row, as streamed by [`CoverageRasterizer::for_each_run`].
@@ -185,16 +212,19 @@ pub struct CoverageRasterizer {
     by_top: Vec<u32>,
     /// The active edges, ordered left to right in the current band.
     active: Vec<FloatEdge>,
-    /// The crossings that cut the current band.
+    /// The crossings of the current band.
     cuts: Vec<Cut>,
-    /// Scratch of the crossing enumeration: top-order indices sorted by x at the bottom.
+    /// Scratch of the crossing enumeration: top-order positions sorted by x at the bottom.
     perm: Vec<u32>,
-    /// The current position of each top-order index.
-    pos: Vec<u32>,
-    /// `pre[i]`: the winding sum of the active edges before position `i`.
-    pre: Vec<i64>,
-    /// The position ranges of the crossings at one parameter.
-    ranges: Vec<(u32, u32)>,
+    /// `hits[start[i]..start[i + 1]]`: the crossings of the edge at top-order position `i`.
+    start: Vec<u32>,
+    /// The counting sort's fill cursors.
+    fill: Vec<u32>,
+    hits: Vec<Hit>,
+    /// The active list's other buffer (for the reorder to the bottom order).
+    spare: Vec<FloatEdge>,
+    /// The distinct event ys of [`CoverageRasterizer::check_work`].
+    ys: Vec<f64>,
     /// Work units of the sweeps so far (see [`CoverageRasterizer::work_units`]).
     work: u64,
     cells: RowAcc,
@@ -206,13 +236,54 @@ impl CoverageRasterizer {
         Self::default()
     }
 
-    /// The sweep's work units since this rasterizer was made: per band, one per active edge
-    /// and one per crossing found in it, plus one per edge re-sorted at a crossing. A
-    /// complexity probe for tests (it grows with bands × active edges + crossings, never
-    /// with crossings × edges); not a stable interface.
+    /// The sweeps' work units since this rasterizer was made: per band, one per active edge
+    /// and one per crossing found in it. A complexity probe for tests (it grows with
+    /// bands × active edges + crossings, never with crossings × edges); not a stable
+    /// interface.
     #[doc(hidden)]
     pub fn work_units(&self) -> u64 {
         self.work
+    }
+
+    /// Fails, before any output, when the sweep's bands × active edges (the work outside the
+    /// crossings, module docs) would exceed [`MAX_SWEEP_WORK`]. The count is exact: every
+    /// edge spans one band more than the distinct event ys and row boundaries strictly
+    /// inside its clipped y-range. It is only formed when `n·(2n + rows)`, a bound on it,
+    /// exceeds the limit.
+    fn check_work(&mut self, hf: f64) -> Result<(), RasterError> {
+        let n = self.edges.len() as u64;
+        if n.saturating_mul(2 * n + hf as u64 + 1) <= MAX_SWEEP_WORK {
+            return Ok(());
+        }
+        // The non-integer event ys inside the clip's rows, sorted and distinct (the
+        // integer ones are row boundaries, counted apart).
+        let ys = &mut self.ys;
+        ys.clear();
+        for e in &self.edges {
+            for y in [e.y0, e.y1] {
+                if y > 0.0 && y < hf && y.fract() != 0.0 {
+                    ys.push(y);
+                }
+            }
+        }
+        ys.sort_unstable_by(f64::total_cmp);
+        ys.dedup();
+        let mut work = 0u64;
+        for e in &self.edges {
+            let (lo, hi) = (e.y0.max(0.0), e.y1.min(hf));
+            let inner = ys.partition_point(|&y| y < hi) - ys.partition_point(|&y| y <= lo);
+            // Integers strictly inside (lo, hi).
+            let rows = (hi.ceil() - lo.floor() - 1.0).max(0.0) as u64;
+            work += inner as u64 + rows + 1;
+        }
+        if work > MAX_SWEEP_WORK {
+            return Err(RasterError::OutOfRange(format!(
+                "exact coverage of {n} edges needs {work} edge-band steps, over the limit of \
+                 {MAX_SWEEP_WORK} (many long edges with their vertices at many heights, such \
+                 as a wide stroke with dashes much shorter than its width: supersample it)"
+            )));
+        }
+        Ok(())
     }
 
     /// Streams the coverage of the polygon over `clip` as runs, row by row in increasing
@@ -325,7 +396,6 @@ impl CoverageRasterizer {
                             px: 0.0,
                             winding,
                             pw: 0,
-                            top: 0,
                         });
                     }
                 }
@@ -350,6 +420,7 @@ impl CoverageRasterizer {
         if self.edges.is_empty() {
             return Ok(());
         }
+        self.check_work(hf)?;
         // Admission order: by top y, sorted as indices (the edges are large to move).
         self.by_top.clear();
         self.by_top.extend(0..self.edges.len() as u32);
@@ -449,8 +520,8 @@ impl CoverageRasterizer {
             }
             // The band down to the next event: an edge's top or bottom, or the clip's
             // bottom. Every active edge spans it.
-            let yb = next_top.min(min_end).min(hf);
-            self.band(ya, yb, rule, wf, &mut row, &mut fin);
+            let yb = next_top.min(min_end).min(hf).min((row + 1) as f64);
+            self.band(ya, yb, rule, wf);
             ya = yb;
             if ya >= hf {
                 break;
@@ -465,34 +536,26 @@ impl CoverageRasterizer {
         Ok(())
     }
 
-    /// Sweeps the band `[ya, yb]`, which every active edge spans: orders the edges at its
-    /// top, cuts it at the crossings (pairs whose order inverts between top and bottom) and
-    /// assigns the boundary weights of each crossing-free piece.
-    fn band(
-        &mut self,
-        ya: f64,
-        yb: f64,
-        rule: FillRule,
-        wf: f64,
-        row: &mut i64,
-        fin: &mut impl FnMut(&mut RowAcc, i64),
-    ) {
+    /// Sweeps the band `[ya, yb]`, which every active edge spans and which lies inside one
+    /// pixel row: orders the edges at its top, finds the crossings (pairs whose order
+    /// inverts between top and bottom) and gives each edge its boundary weight along the
+    /// band from the winding sum on its left, which changes only at its own crossings.
+    /// Leaves the active list in the band's bottom order.
+    fn band(&mut self, ya: f64, yb: f64, rule: FillRule, wf: f64) {
         for a in &mut self.active {
             // x at `ya`: `xb` holds it (the previous band's bottom, or set on admission).
             a.xa = a.xb;
             a.xb = a.x_below(yb);
         }
-        insertion_sort_by(&mut self.active, |a, b| {
+        // Nearly sorted: the previous band's bottom order, with the admitted edges appended.
+        adaptive_sort_by(&mut self.active, |a, b| {
             a.xa < b.xa || (a.xa == b.xa && a.xb < b.xb)
         });
-        for (i, a) in self.active.iter_mut().enumerate() {
-            a.top = i as u32;
-        }
         // The crossings are the inverted pairs: an insertion sort of the top order by x at
         // the bottom moves each edge left past exactly the edges it crosses, so listing the
-        // pairs as it goes costs O(A + crossings) instead of testing all A² pairs.
-        self.cuts.clear();
+        // pairs as it goes costs O(A + crossings), not a test of all A² pairs.
         let n = self.active.len();
+        self.cuts.clear();
         self.perm.clear();
         self.perm.extend(0..n as u32);
         for i in 1..n {
@@ -518,92 +581,66 @@ impl CoverageRasterizer {
         }
         self.work += (n + self.cuts.len()) as u64;
         if self.cuts.is_empty() {
+            // `perm` is the identity: no edge moved.
             self.assign(ya, rule, wf);
             return;
         }
-        self.cuts
-            .sort_unstable_by(|a, b| a.t.partial_cmp(&b.t).unwrap_or(std::cmp::Ordering::Equal));
-        // The top order's piece, then one piece per distinct crossing parameter. Only the
-        // edges between a crossing pair can change order or weight at it: each such range
-        // is re-sorted at the piece's middle and re-assigned from the winding sum before it,
-        // which is unchanged (module docs, cost).
-        self.assign(ya, rule, wf);
-        self.pos.clear();
-        self.pos.extend(0..n as u32);
-        self.pre.clear();
-        self.pre.push(0);
-        let mut acc = 0i64;
-        for a in &self.active {
-            acc += a.winding as i64;
-            self.pre.push(acc);
+        // Each crossing, as seen from each of its two edges: at `t` the other edge passes
+        // to the edge's other side, so the winding sum on the edge's left gains or loses
+        // the other edge's winding. Bucketed by edge (a counting sort, O(A + k)).
+        self.start.clear();
+        self.start.resize(n + 1, 0);
+        for c in &self.cuts {
+            self.start[c.a as usize + 1] += 1;
+            self.start[c.b as usize + 1] += 1;
         }
-        let mut g = 0;
-        while g < self.cuts.len() {
-            let ta = self.cuts[g].t;
-            let mut h = g + 1;
-            while h < self.cuts.len() && self.cuts[h].t == ta {
-                h += 1;
-            }
-            let tb = if h < self.cuts.len() {
-                self.cuts[h].t
-            } else {
-                1.0
-            };
-            let y = ya + (yb - ya) * ta;
-            self.advance_rows(y, row, wf, fin);
-            let tm = 0.5 * (ta + tb);
-            self.ranges.clear();
-            for c in &self.cuts[g..h] {
-                let (pa, pb) = (self.pos[c.a as usize], self.pos[c.b as usize]);
-                self.ranges.push((pa.min(pb), pa.max(pb)));
-            }
-            self.ranges.sort_unstable();
-            let mut r = 0;
-            while r < self.ranges.len() {
-                let (lo, mut hi) = self.ranges[r];
-                r += 1;
-                while r < self.ranges.len() && self.ranges[r].0 <= hi {
-                    hi = hi.max(self.ranges[r].1);
-                    r += 1;
-                }
-                self.resort_range(lo as usize, hi as usize + 1, y, tm, rule, wf);
-            }
-            g = h;
+        for i in 0..n {
+            self.start[i + 1] += self.start[i];
         }
-    }
-
-    /// Re-sorts the active edges at positions `lo..hi` by x at parameter `tm` of the band,
-    /// then gives them their boundary weights from the winding sum before `lo` (as
-    /// [`CoverageRasterizer::assign`] does for the whole list), starting changed pieces at
-    /// `y`. Keeps `pos` (top-order index → position) and `pre` (winding sums) current.
-    fn resort_range(&mut self, lo: usize, hi: usize, y: f64, tm: f64, rule: FillRule, wf: f64) {
-        self.work += (hi - lo) as u64;
-        let range = &mut self.active[lo..hi];
-        insertion_sort_by(range, |a, b| {
-            a.xa + (a.xb - a.xa) * tm < b.xa + (b.xb - b.xa) * tm
-        });
-        let mask: i64 = match rule {
-            FillRule::NonZero => !0,
-            FillRule::EvenOdd => 1,
-        };
-        let mut wind = self.pre[lo];
-        let mut inside = wind & mask != 0;
-        for (k, a) in self.active[lo..hi].iter_mut().enumerate() {
-            self.pos[a.top as usize] = (lo + k) as u32;
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start[..n]);
+        self.hits.clear();
+        self.hits.resize(2 * self.cuts.len(), Hit { t: 0.0, d: 0 });
+        for c in &self.cuts {
+            let (ea, eb) = (c.a as usize, c.b as usize);
+            // `a` is left of `b` at the top: `b` moves from `a`'s right to its left.
+            let (wa, wb) = (self.active[ea].winding, self.active[eb].winding);
+            self.hits[self.fill[ea] as usize] = Hit { t: c.t, d: wb };
+            self.fill[ea] += 1;
+            self.hits[self.fill[eb] as usize] = Hit { t: c.t, d: -wa };
+            self.fill[eb] += 1;
+        }
+        let mask = rule_mask(rule);
+        let mut wind: i64 = 0;
+        let cells = &mut self.cells;
+        for (i, a) in self.active.iter_mut().enumerate() {
+            let left = wind;
             wind += a.winding as i64;
-            self.pre[lo + k + 1] = wind;
-            let now = wind & mask != 0;
-            let w = now as i32 - inside as i32;
-            inside = now;
-            if a.pw != w {
-                a.flush(y, &mut self.cells, wf);
-                if a.pw == 0 {
-                    a.py = y;
-                    a.px = a.x_at(y);
+            let w = inside(wind, mask) as i32 - inside(left, mask) as i32;
+            a.set_weight(w, ya, cells, wf);
+            let hits = &mut self.hits[self.start[i] as usize..self.start[i + 1] as usize];
+            if hits.is_empty() {
+                continue;
+            }
+            insertion_sort_by(hits, |p, q| p.t < q.t);
+            let mut left = left;
+            let mut j = 0;
+            while j < hits.len() {
+                // All the crossings at one parameter act together (edges through one point).
+                let t = hits[j].t;
+                while j < hits.len() && hits[j].t == t {
+                    left += hits[j].d as i64;
+                    j += 1;
                 }
-                a.pw = w;
+                let w = inside(left + a.winding as i64, mask) as i32 - inside(left, mask) as i32;
+                a.set_weight(w, ya + (yb - ya) * t, cells, wf);
             }
         }
+        // The bottom order, for the next band.
+        self.spare.clear();
+        self.spare
+            .extend(self.perm.iter().map(|&i| self.active[i as usize]));
+        std::mem::swap(&mut self.active, &mut self.spare);
     }
 
     /// Moves the sweep's row down to the one containing `y`: at every row boundary on the
@@ -677,35 +714,38 @@ impl CoverageRasterizer {
         })
     }
 
-    /// Gives the active edges, ordered left to right over a crossing-free (sub-)band that
-    /// starts at `y`, their boundary weights: walking with the winding sum, +1 where the
-    /// fill rule's inside begins, −1 where it ends, 0 elsewhere. An edge whose weight
-    /// changes has its pending piece accumulated down to `y` and a new one started there.
+    /// Gives the active edges, ordered left to right over a crossing-free band that starts
+    /// at `y`, their boundary weights: walking with the winding sum, +1 where the fill
+    /// rule's inside begins, −1 where it ends, 0 elsewhere.
     #[inline(always)]
     fn assign(&mut self, y: f64, rule: FillRule, wf: f64) {
-        // The winding sum's inside test as a mask: non-zero tests every bit, even-odd bit 0.
-        let mask: i64 = match rule {
-            FillRule::NonZero => !0,
-            FillRule::EvenOdd => 1,
-        };
-        debug_assert!((-3..4).all(|k| ((k & mask) != 0) == rule.is_inside(k)));
+        let mask = rule_mask(rule);
         let mut wind: i64 = 0;
-        let mut inside = false;
+        let mut was = false;
         for a in &mut self.active {
             wind += a.winding as i64;
-            let now = wind & mask != 0;
-            let w = now as i32 - inside as i32;
-            inside = now;
-            if a.pw != w {
-                a.flush(y, &mut self.cells, wf);
-                if a.pw == 0 {
-                    a.py = y;
-                    a.px = a.x_at(y);
-                }
-                a.pw = w;
-            }
+            let now = inside(wind, mask);
+            a.set_weight(now as i32 - was as i32, y, &mut self.cells, wf);
+            was = now;
         }
     }
+}
+
+/// The winding sum's inside test as a mask: non-zero tests every bit, even-odd bit 0.
+#[inline(always)]
+fn rule_mask(rule: FillRule) -> i64 {
+    let mask: i64 = match rule {
+        FillRule::NonZero => !0,
+        FillRule::EvenOdd => 1,
+    };
+    debug_assert!((-3..4).all(|k| ((k & mask) != 0) == rule.is_inside(k)));
+    mask
+}
+
+/// Whether winding sum `wind` is inside under the rule of `mask` ([`rule_mask`]).
+#[inline(always)]
+fn inside(wind: i64, mask: i64) -> bool {
+    wind & mask != 0
 }
 
 impl RowAcc {
@@ -1000,6 +1040,39 @@ fn insertion_sort_by<T: Copy>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
             j -= 1;
         }
         v[j] = cur;
+    }
+}
+
+/// Sorts a nearly sorted list by a strict "less": insertion sort, O(len + inversions), which
+/// gives up for the standard unstable sort once it has moved more than `4·len + 64`
+/// elements (so that many edges appended at once cost O(len log len), not O(len²)).
+#[inline]
+fn adaptive_sort_by<T: Copy>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
+    let mut budget = 4 * v.len() + 64;
+    for i in 1..v.len() {
+        if !less(&v[i], &v[i - 1]) {
+            continue;
+        }
+        let cur = v[i];
+        let mut j = i;
+        while j > 0 && less(&cur, &v[j - 1]) {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = cur;
+        budget = budget.saturating_sub(i - j);
+        if budget == 0 {
+            v.sort_unstable_by(|a, b| {
+                if less(a, b) {
+                    std::cmp::Ordering::Less
+                } else if less(b, a) {
+                    std::cmp::Ordering::Greater
+                } else {
+                    std::cmp::Ordering::Equal
+                }
+            });
+            return;
+        }
     }
 }
 

@@ -14,27 +14,45 @@
 //! self-intersection passes gets the wrong area. We are exact in every case by applying the
 //! fill rule *before* accumulating, per horizontal band of one sweep over the whole polygon:
 //!
-//! 1. The plane is cut into bands at every edge's top and bottom y (the sweep's events: the
-//!    next one is the lower of the next edge's top and the active edges' lowest bottom),
-//!    and each band again at every y where two edges cross inside it (found from order
-//!    inversions between the band's top and bottom, as in the Bentley–Ottmann sweep).
-//!    Inside a piece every active edge spans it and no two cross, so the edges have one
-//!    left-to-right order and the winding number between two neighbours is constant.
-//! 2. Walking a piece's edges left to right with the winding sum, only the edges where the
-//!    fill rule's inside/outside flips are *boundaries*; they get weight +1 (entering) or
-//!    −1 (leaving), the others 0. Edges between windings 1 and 2, say, are skipped.
-//! 3. Each edge keeps one pending segment (from where its weight last changed, or from the
+//! 1. The plane is cut into bands at every edge's top and bottom y and at every pixel-row
+//!    boundary (the sweep's events: the next one is the lowest of the next edge's top, the
+//!    active edges' lowest bottom and the next row boundary). Every active edge spans its
+//!    band. Sorting the band's edges by x at its top, the walk with the winding sum gives
+//!    each edge the winding on its left there.
+//! 2. Inside the band the edges cross; the crossings are the pairs whose order inverts
+//!    between the band's top and bottom (as in the Bentley–Ottmann sweep). An insertion sort
+//!    of the top order by x at the bottom moves each edge left past exactly the edges it
+//!    crosses, so it lists them in O(A + k) for A edges and k crossings. At a crossing at
+//!    parameter t, the winding on one edge's left gains or loses the other edge's winding,
+//!    and nothing else changes for either: so each edge's left winding along the band is
+//!    its top value plus its own crossings in t order (bucketed by edge with a counting
+//!    sort; the crossings at one t act together, as for edges through one point).
+//! 3. From its left winding `l` and winding `w`, an edge is a *boundary* of the fill rule's
+//!    inside where exactly one of `l`, `l + w` is inside: weight +1 (entering) or −1
+//!    (leaving), else 0. Edges between windings 1 and 2, say, are skipped.
+//! 4. Each edge keeps one pending segment (from where its weight last changed, or from the
 //!    last pixel-row boundary) and accumulates it into the row's cells when its weight
 //!    changes, when it ends, and at every row boundary, after which the finished row is
 //!    handed out. The area right of a segment is additive over its pieces, so this sums the
 //!    same trapezoids as accumulating piece by piece, with fewer and longer segments.
-//! 4. The accumulated row therefore sums, per pixel, the exact area of a union of disjoint
+//! 5. The accumulated row therefore sums, per pixel, the exact area of a union of disjoint
 //!    trapezoids, which is the exact inside area whatever the rule and the overlaps.
 //!
-//! The work is one sort of the edges by top y, and per event a near-linear re-sort of the
-//! active list; a row with no event in it costs one segment per boundary edge, whatever the
-//! number of edges that start or end in other rows. An edge that starts where another one
-//! ends (a vertex the contour passes through) takes the retiring edge's slot.
+//! # Cost
+//! With n edges, B bands and A_b active edges in band b, k crossings inside the clip's
+//! rows and P cells written: O(n log n) for the admission sort, O(Σ_b A_b) for the bands
+//! (each x update, near-sorted re-sort and walk is linear, since the list leaves a band in
+//! its bottom order and the next band's re-sort only places the admitted edges and breaks
+//! ties; a re-sort that would move more than 4·A + 64 elements falls back to an
+//! O(A log A) sort), O(k log k) for the crossings (enumeration, bucketing and the per-edge
+//! sorts of the few crossings each edge has in a band), and O(P) for the cells. The bands
+//! are the distinct snapped event ys and the row boundaries, at most 257 per row (the 1/256
+//! grid), so Σ_b A_b ≤ 257 · Σ_e (rows edge e crosses + 1); no term is a product of the
+//! crossings and the edges. [`MAX_SWEEP_WORK`] bounds Σ_b A_b: it is counted exactly in
+//! O(n log n) before the sweep (only when n·(2n + rows) could exceed it), and a polygon
+//! over the limit (for example a wide stroke with dashes much shorter than its width:
+//! long edges whose ends lie at a hundred thousand heights) fails at once. The crossings
+//! themselves are not limited: they cost O(k log k) where k ≤ Σ_b A_b² / 2.
 //!
 //! Horizontal clipping splits boundary segments at the clip's left and right sides and
 //! clamps the outer parts onto them, which preserves the area to the right of the segment
@@ -518,8 +536,8 @@ impl CoverageRasterizer {
                 ya = next_top;
                 continue;
             }
-            // The band down to the next event: an edge's top or bottom, or the clip's
-            // bottom. Every active edge spans it.
+            // The band down to the next event: an edge's top or bottom, the next row
+            // boundary or the clip's bottom. Every active edge spans it.
             let yb = next_top.min(min_end).min(hf).min((row + 1) as f64);
             self.band(ya, yb, rule, wf);
             ya = yb;

@@ -163,7 +163,9 @@ fn edge_band_limit_fails_before_output() {
     let mut r = CoverageRasterizer::new();
     let mut calls = 0;
     let e = r
-        .for_each_run(&[c.clone()], FillRule::NonZero, clip, |_| calls += 1)
+        .for_each_run(std::slice::from_ref(&c), FillRule::NonZero, clip, |_| {
+            calls += 1
+        })
         .unwrap_err();
     assert_eq!(calls, 0);
     assert_eq!(r.work_units(), 0);

@@ -14,10 +14,10 @@
 //! self-intersection passes gets the wrong area. We are exact in every case by applying the
 //! fill rule *before* accumulating, per horizontal band of one sweep over the whole polygon:
 //!
-//! 1. The plane is cut into bands at every edge's top and bottom y and at every pixel-row
-//!    boundary (the sweep's events: the next one is the lowest of the next edge's top, the
-//!    active edges' lowest bottom and the next row boundary). Every active edge spans its
-//!    band. Sorting the band's edges by x at its top, the walk with the winding sum gives
+//! 1. The plane is cut into bands at every edge's top and bottom y (the sweep's events: the
+//!    next one is the lower of the next edge's top and the active edges' lowest bottom),
+//!    and a band in which edges cross also at the pixel-row boundaries. Every active edge
+//!    spans its band. Sorting the band's edges by x at its top, the walk with the winding sum gives
 //!    each edge the winding on its left there.
 //! 2. Inside the band the edges cross; the crossings are the pairs whose order inverts
 //!    between the band's top and bottom (as in the Bentley–Ottmann sweep). An insertion sort
@@ -48,8 +48,8 @@
 //! sorts of the few crossings each edge has in a band), and O(P) for the cells. The bands
 //! are the distinct snapped event ys and the row boundaries, at most 257 per row (the 1/256
 //! grid), so Σ_b A_b ≤ 257 · Σ_e (rows edge e crosses + 1); no term is a product of the
-//! crossings and the edges. [`MAX_SWEEP_WORK`] bounds Σ_b A_b: it is counted exactly in
-//! O(n log n) before the sweep (only when n·(2n + rows) could exceed it), and a polygon
+//! crossings and the edges. [`MAX_SWEEP_WORK`] bounds Σ_b A_b: an upper bound on it (every
+//! band cut at every row) is counted in O(n log n) before the sweep (only when n·(2n + rows) could exceed it), and a polygon
 //! over the limit (for example a wide stroke with dashes much shorter than its width:
 //! long edges whose ends lie at a hundred thousand heights) fails at once. The crossings
 //! themselves are not limited: they cost O(k log k) where k ≤ Σ_b A_b² / 2.
@@ -264,9 +264,9 @@ impl CoverageRasterizer {
     }
 
     /// Fails, before any output, when the sweep's bands × active edges (the work outside the
-    /// crossings, module docs) would exceed [`MAX_SWEEP_WORK`]. The count is exact: every
-    /// edge spans one band more than the distinct event ys and row boundaries strictly
-    /// inside its clipped y-range. It is only formed when `n·(2n + rows)`, a bound on it,
+    /// crossings, module docs) could exceed [`MAX_SWEEP_WORK`]. The count is an upper
+    /// bound: every edge spans at most one band more than the distinct event ys and row
+    /// boundaries strictly inside its clipped y-range. It is only formed when `n·(2n + rows)`, a bound on it,
     /// exceeds the limit.
     fn check_work(&mut self, hf: f64) -> Result<(), RasterError> {
         let n = self.edges.len() as u64;
@@ -538,8 +538,8 @@ impl CoverageRasterizer {
             }
             // The band down to the next event: an edge's top or bottom, the next row
             // boundary or the clip's bottom. Every active edge spans it.
-            let yb = next_top.min(min_end).min(hf).min((row + 1) as f64);
-            self.band(ya, yb, rule, wf);
+            let yb = next_top.min(min_end).min(hf);
+            let yb = self.band(ya, yb, (row + 1) as f64, rule, wf);
             ya = yb;
             if ya >= hf {
                 break;
@@ -554,12 +554,14 @@ impl CoverageRasterizer {
         Ok(())
     }
 
-    /// Sweeps the band `[ya, yb]`, which every active edge spans and which lies inside one
-    /// pixel row: orders the edges at its top, finds the crossings (pairs whose order
-    /// inverts between top and bottom) and gives each edge its boundary weight along the
-    /// band from the winding sum on its left, which changes only at its own crossings.
-    /// Leaves the active list in the band's bottom order.
-    fn band(&mut self, ya: f64, yb: f64, rule: FillRule, wf: f64) {
+    /// Sweeps the band from `ya` down to `yb`, which every active edge spans, or only down
+    /// to the row boundary `yr` when the edges cross and `yb` is below it (so that a band
+    /// with crossings lies inside one pixel row); returns the band's bottom. Orders the
+    /// edges at its top, finds the crossings (pairs whose order inverts between top and
+    /// bottom) and gives each edge its boundary weight along the band from the winding sum
+    /// on its left, which changes only at its own crossings. Leaves the active list in the
+    /// band's bottom order.
+    fn band(&mut self, ya: f64, yb: f64, yr: f64, rule: FillRule, wf: f64) -> f64 {
         for a in &mut self.active {
             // x at `ya`: `xb` holds it (the previous band's bottom, or set on admission).
             a.xa = a.xb;
@@ -569,6 +571,19 @@ impl CoverageRasterizer {
         adaptive_sort_by(&mut self.active, |a, b| {
             a.xa < b.xa || (a.xa == b.xa && a.xb < b.xb)
         });
+        let mut yb = yb;
+        if !self.active.windows(2).any(|p| p[0].xb > p[1].xb) {
+            // No crossing: the band may span rows (their boundaries only flush pieces).
+            self.work += self.active.len() as u64;
+            self.assign(ya, rule, wf);
+            return yb;
+        }
+        if yb > yr {
+            yb = yr;
+            for a in &mut self.active {
+                a.xb = a.x_below(yb);
+            }
+        }
         // The crossings are the inverted pairs: an insertion sort of the top order by x at
         // the bottom moves each edge left past exactly the edges it crosses, so listing the
         // pairs as it goes costs O(A + crossings), not a test of all A² pairs.
@@ -598,10 +613,9 @@ impl CoverageRasterizer {
             self.perm[j] = cur;
         }
         self.work += (n + self.cuts.len()) as u64;
-        if self.cuts.is_empty() {
-            // `perm` is the identity: no edge moved.
+        if self.cuts.is_empty() && self.perm.iter().enumerate().all(|(i, &p)| p as usize == i) {
             self.assign(ya, rule, wf);
-            return;
+            return yb;
         }
         // Each crossing, as seen from each of its two edges: at `t` the other edge passes
         // to the edge's other side, so the winding sum on the edge's left gains or loses
@@ -659,6 +673,7 @@ impl CoverageRasterizer {
         self.spare
             .extend(self.perm.iter().map(|&i| self.active[i as usize]));
         std::mem::swap(&mut self.active, &mut self.spare);
+        yb
     }
 
     /// Moves the sweep's row down to the one containing `y`: at every row boundary on the

@@ -296,7 +296,7 @@ impl CoverageRasterizer {
         }
         if work > MAX_SWEEP_WORK {
             return Err(RasterError::OutOfRange(format!(
-                "exact coverage of {n} edges needs {work} edge-band steps, over the limit of \
+                "exact coverage of {n} edges needs up to {work} edge-band steps, over the limit of \
                  {MAX_SWEEP_WORK} (many long edges with their vertices at many heights, such \
                  as a wide stroke with dashes much shorter than its width: supersample it)"
             )));

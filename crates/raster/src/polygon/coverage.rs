@@ -16,25 +16,43 @@
 //!
 //! 1. The plane is cut into bands at every edge's top and bottom y (the sweep's events: the
 //!    next one is the lower of the next edge's top and the active edges' lowest bottom),
-//!    and each band again at every y where two edges cross inside it (found from order
-//!    inversions between the band's top and bottom, as in the Bentley–Ottmann sweep).
-//!    Inside a piece every active edge spans it and no two cross, so the edges have one
-//!    left-to-right order and the winding number between two neighbours is constant.
-//! 2. Walking a piece's edges left to right with the winding sum, only the edges where the
-//!    fill rule's inside/outside flips are *boundaries*; they get weight +1 (entering) or
-//!    −1 (leaving), the others 0. Edges between windings 1 and 2, say, are skipped.
-//! 3. Each edge keeps one pending segment (from where its weight last changed, or from the
+//!    and a band in which edges cross also at the pixel-row boundaries. Every active edge
+//!    spans its band. Sorting the band's edges by x at its top, the walk with the winding sum gives
+//!    each edge the winding on its left there.
+//! 2. Inside the band the edges cross; the crossings are the pairs whose order inverts
+//!    between the band's top and bottom (as in the Bentley–Ottmann sweep). An insertion sort
+//!    of the top order by x at the bottom moves each edge left past exactly the edges it
+//!    crosses, so it lists them in O(A + k) for A edges and k crossings. At a crossing at
+//!    parameter t, the winding on one edge's left gains or loses the other edge's winding,
+//!    and nothing else changes for either: so each edge's left winding along the band is
+//!    its top value plus its own crossings in t order (bucketed by edge with a counting
+//!    sort; the crossings at one t act together, as for edges through one point).
+//! 3. From its left winding `l` and winding `w`, an edge is a *boundary* of the fill rule's
+//!    inside where exactly one of `l`, `l + w` is inside: weight +1 (entering) or −1
+//!    (leaving), else 0. Edges between windings 1 and 2, say, are skipped.
+//! 4. Each edge keeps one pending segment (from where its weight last changed, or from the
 //!    last pixel-row boundary) and accumulates it into the row's cells when its weight
 //!    changes, when it ends, and at every row boundary, after which the finished row is
 //!    handed out. The area right of a segment is additive over its pieces, so this sums the
 //!    same trapezoids as accumulating piece by piece, with fewer and longer segments.
-//! 4. The accumulated row therefore sums, per pixel, the exact area of a union of disjoint
+//! 5. The accumulated row therefore sums, per pixel, the exact area of a union of disjoint
 //!    trapezoids, which is the exact inside area whatever the rule and the overlaps.
 //!
-//! The work is one sort of the edges by top y, and per event a near-linear re-sort of the
-//! active list; a row with no event in it costs one segment per boundary edge, whatever the
-//! number of edges that start or end in other rows. An edge that starts where another one
-//! ends (a vertex the contour passes through) takes the retiring edge's slot.
+//! # Cost
+//! With n edges, B bands and A_b active edges in band b, k crossings inside the clip's
+//! rows and P cells written: O(n log n) for the admission sort, O(Σ_b A_b) for the bands
+//! (each x update, near-sorted re-sort and walk is linear, since the list leaves a band in
+//! its bottom order and the next band's re-sort only places the admitted edges and breaks
+//! ties; a re-sort that would move more than 4·A + 64 elements falls back to an
+//! O(A log A) sort), O(k log k) for the crossings (enumeration, bucketing and the per-edge
+//! sorts of the few crossings each edge has in a band), and O(P) for the cells. The bands
+//! are the distinct snapped event ys and the row boundaries, at most 257 per row (the 1/256
+//! grid), so Σ_b A_b ≤ 257 · Σ_e (rows edge e crosses + 1); no term is a product of the
+//! crossings and the edges. [`MAX_SWEEP_WORK`] bounds Σ_b A_b: an upper bound on it (every
+//! band cut at every row) is counted in O(n log n) before the sweep (only when n·(2n + rows) could exceed it), and a polygon
+//! over the limit (for example a wide stroke with dashes much shorter than its width:
+//! long edges whose ends lie at a hundred thousand heights) fails at once. The crossings
+//! themselves are not limited: they cost O(k log k) where k ≤ Σ_b A_b² / 2.
 //!
 //! Horizontal clipping splits boundary segments at the clip's left and right sides and
 //! clamps the outer parts onto them, which preserves the area to the right of the segment
@@ -52,6 +70,11 @@
 use super::edge_table::{snap, MAX_SNAPPED, SUBPIXEL};
 use super::FillRule;
 use crate::{geom::MAX_PIXELS, RasterError, Rect};
+
+/// The most edge-band steps (bands × active edges, summed over the bands) one exact
+/// coverage sweep may take; beyond it the sweep fails before any output. At this limit a
+/// sweep takes on the order of a second.
+pub const MAX_SWEEP_WORK: u64 = 1 << 26;
 
 /// An edge in clip-local pixel-edge coordinates (the clip's top-left pixel square is
 /// `[0,1]²`, `y0 < y1`) with its sweep state: its x at the current band's top and bottom,
@@ -107,6 +130,39 @@ impl FloatEdge {
             self.px = x;
         }
     }
+}
+
+impl FloatEdge {
+    /// Gives the edge boundary weight `w` from `y` on (in the current row, below its top):
+    /// a changed weight accumulates the pending piece down to `y` and starts a new one there.
+    #[inline(always)]
+    fn set_weight(&mut self, w: i32, y: f64, cells: &mut RowAcc, wf: f64) {
+        if self.pw != w {
+            self.flush(y, cells, wf);
+            if self.pw == 0 {
+                self.py = y;
+                self.px = self.x_at(y);
+            }
+            self.pw = w;
+        }
+    }
+}
+
+/// A crossing inside a band: at parameter `t` (of the band's height), between the edges at
+/// top-order positions `a` (left at the top) and `b`.
+#[derive(Debug, Clone, Copy)]
+struct Cut {
+    t: f64,
+    a: u32,
+    b: u32,
+}
+
+/// A crossing seen from one of its edges: at parameter `t` the winding sum on the edge's
+/// left changes by `d`.
+#[derive(Debug, Clone, Copy)]
+struct Hit {
+    t: f64,
+    d: i32,
 }
 
 /// One piece of a coverage row, as streamed by [`CoverageRasterizer::for_each_run`].
@@ -174,8 +230,21 @@ pub struct CoverageRasterizer {
     by_top: Vec<u32>,
     /// The active edges, ordered left to right in the current band.
     active: Vec<FloatEdge>,
-    /// The crossing parameters that cut the current band.
-    cuts: Vec<f64>,
+    /// The crossings of the current band.
+    cuts: Vec<Cut>,
+    /// Scratch of the crossing enumeration: top-order positions sorted by x at the bottom.
+    perm: Vec<u32>,
+    /// `hits[start[i]..start[i + 1]]`: the crossings of the edge at top-order position `i`.
+    start: Vec<u32>,
+    /// The counting sort's fill cursors.
+    fill: Vec<u32>,
+    hits: Vec<Hit>,
+    /// The active list's other buffer (for the reorder to the bottom order).
+    spare: Vec<FloatEdge>,
+    /// The distinct event ys of [`CoverageRasterizer::check_work`].
+    ys: Vec<f64>,
+    /// Work units of the sweeps so far (see [`CoverageRasterizer::work_units`]).
+    work: u64,
     cells: RowAcc,
 }
 
@@ -183,6 +252,56 @@ impl CoverageRasterizer {
     /// A new rasterizer with empty buffers.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// The sweeps' work units since this rasterizer was made: per band, one per active edge
+    /// and one per crossing found in it. A complexity probe for tests (it grows with
+    /// bands × active edges + crossings, never with crossings × edges); not a stable
+    /// interface.
+    #[doc(hidden)]
+    pub fn work_units(&self) -> u64 {
+        self.work
+    }
+
+    /// Fails, before any output, when the sweep's bands × active edges (the work outside the
+    /// crossings, module docs) could exceed [`MAX_SWEEP_WORK`]. The count is an upper
+    /// bound: every edge spans at most one band more than the distinct event ys and row
+    /// boundaries strictly inside its clipped y-range. It is only formed when `n·(2n + rows)`, a bound on it,
+    /// exceeds the limit.
+    fn check_work(&mut self, hf: f64) -> Result<(), RasterError> {
+        let n = self.edges.len() as u64;
+        if n.saturating_mul(2 * n + hf as u64 + 1) <= MAX_SWEEP_WORK {
+            return Ok(());
+        }
+        // The non-integer event ys inside the clip's rows, sorted and distinct (the
+        // integer ones are row boundaries, counted apart).
+        let ys = &mut self.ys;
+        ys.clear();
+        for e in &self.edges {
+            for y in [e.y0, e.y1] {
+                if y > 0.0 && y < hf && y.fract() != 0.0 {
+                    ys.push(y);
+                }
+            }
+        }
+        ys.sort_unstable_by(f64::total_cmp);
+        ys.dedup();
+        let mut work = 0u64;
+        for e in &self.edges {
+            let (lo, hi) = (e.y0.max(0.0), e.y1.min(hf));
+            let inner = ys.partition_point(|&y| y < hi) - ys.partition_point(|&y| y <= lo);
+            // Integers strictly inside (lo, hi).
+            let rows = (hi.ceil() - lo.floor() - 1.0).max(0.0) as u64;
+            work += inner as u64 + rows + 1;
+        }
+        if work > MAX_SWEEP_WORK {
+            return Err(RasterError::OutOfRange(format!(
+                "exact coverage of {n} edges needs up to {work} edge-band steps, over the limit of \
+                 {MAX_SWEEP_WORK} (many long edges with their vertices at many heights, such \
+                 as a wide stroke with dashes much shorter than its width: supersample it)"
+            )));
+        }
+        Ok(())
     }
 
     /// Streams the coverage of the polygon over `clip` as runs, row by row in increasing
@@ -319,6 +438,7 @@ impl CoverageRasterizer {
         if self.edges.is_empty() {
             return Ok(());
         }
+        self.check_work(hf)?;
         // Admission order: by top y, sorted as indices (the edges are large to move).
         self.by_top.clear();
         self.by_top.extend(0..self.edges.len() as u32);
@@ -416,10 +536,10 @@ impl CoverageRasterizer {
                 ya = next_top;
                 continue;
             }
-            // The band down to the next event: an edge's top or bottom, or the clip's
-            // bottom. Every active edge spans it.
+            // The band down to the next event: an edge's top or bottom, the next row
+            // boundary or the clip's bottom. Every active edge spans it.
             let yb = next_top.min(min_end).min(hf);
-            self.band(ya, yb, rule, wf, &mut row, &mut fin);
+            let yb = self.band(ya, yb, (row + 1) as f64, rule, wf);
             ya = yb;
             if ya >= hf {
                 break;
@@ -434,63 +554,126 @@ impl CoverageRasterizer {
         Ok(())
     }
 
-    /// Sweeps the band `[ya, yb]`, which every active edge spans: orders the edges at its
-    /// top, cuts it at the crossings (pairs whose order inverts between top and bottom) and
-    /// assigns the boundary weights of each crossing-free piece.
-    fn band(
-        &mut self,
-        ya: f64,
-        yb: f64,
-        rule: FillRule,
-        wf: f64,
-        row: &mut i64,
-        fin: &mut impl FnMut(&mut RowAcc, i64),
-    ) {
+    /// Sweeps the band from `ya` down to `yb`, which every active edge spans, or only down
+    /// to the row boundary `yr` when the edges cross and `yb` is below it (so that a band
+    /// with crossings lies inside one pixel row); returns the band's bottom. Orders the
+    /// edges at its top, finds the crossings (pairs whose order inverts between top and
+    /// bottom) and gives each edge its boundary weight along the band from the winding sum
+    /// on its left, which changes only at its own crossings. Leaves the active list in the
+    /// band's bottom order.
+    fn band(&mut self, ya: f64, yb: f64, yr: f64, rule: FillRule, wf: f64) -> f64 {
         for a in &mut self.active {
             // x at `ya`: `xb` holds it (the previous band's bottom, or set on admission).
             a.xa = a.xb;
             a.xb = a.x_below(yb);
         }
-        insertion_sort_by(&mut self.active, |a, b| {
+        // Nearly sorted: the previous band's bottom order, with the admitted edges appended.
+        adaptive_sort_by(&mut self.active, |a, b| {
             a.xa < b.xa || (a.xa == b.xa && a.xb < b.xb)
         });
+        let mut yb = yb;
         if !self.active.windows(2).any(|p| p[0].xb > p[1].xb) {
+            // No crossing: the band may span rows (their boundaries only flush pieces).
+            self.work += self.active.len() as u64;
             self.assign(ya, rule, wf);
-            return;
+            return yb;
         }
-        self.cuts.clear();
+        if yb > yr {
+            yb = yr;
+            for a in &mut self.active {
+                a.xb = a.x_below(yb);
+            }
+        }
+        // The crossings are the inverted pairs: an insertion sort of the top order by x at
+        // the bottom moves each edge left past exactly the edges it crosses, so listing the
+        // pairs as it goes costs O(A + crossings), not a test of all A² pairs.
         let n = self.active.len();
-        for i in 0..n {
-            let p = self.active[i];
-            for q in &self.active[i + 1..] {
-                if p.xb > q.xb {
-                    let da = q.xa - p.xa;
-                    let db = p.xb - q.xb;
-                    let t = da / (da + db);
-                    if t > 0.0 && t < 1.0 {
-                        self.cuts.push(t);
-                    }
+        self.cuts.clear();
+        self.perm.clear();
+        self.perm.extend(0..n as u32);
+        for i in 1..n {
+            let cur = self.perm[i];
+            let q = &self.active[cur as usize];
+            let mut j = i;
+            while j > 0 {
+                let prev = self.perm[j - 1];
+                let p = &self.active[prev as usize];
+                if p.xb <= q.xb {
+                    break;
                 }
+                let da = q.xa - p.xa;
+                let db = p.xb - q.xb;
+                let t = da / (da + db);
+                if t > 0.0 && t < 1.0 {
+                    self.cuts.push(Cut { t, a: prev, b: cur });
+                }
+                self.perm[j] = prev;
+                j -= 1;
+            }
+            self.perm[j] = cur;
+        }
+        self.work += (n + self.cuts.len()) as u64;
+        if self.cuts.is_empty() && self.perm.iter().enumerate().all(|(i, &p)| p as usize == i) {
+            self.assign(ya, rule, wf);
+            return yb;
+        }
+        // Each crossing, as seen from each of its two edges: at `t` the other edge passes
+        // to the edge's other side, so the winding sum on the edge's left gains or loses
+        // the other edge's winding. Bucketed by edge (a counting sort, O(A + k)).
+        self.start.clear();
+        self.start.resize(n + 1, 0);
+        for c in &self.cuts {
+            self.start[c.a as usize + 1] += 1;
+            self.start[c.b as usize + 1] += 1;
+        }
+        for i in 0..n {
+            self.start[i + 1] += self.start[i];
+        }
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start[..n]);
+        self.hits.clear();
+        self.hits.resize(2 * self.cuts.len(), Hit { t: 0.0, d: 0 });
+        for c in &self.cuts {
+            let (ea, eb) = (c.a as usize, c.b as usize);
+            // `a` is left of `b` at the top: `b` moves from `a`'s right to its left.
+            let (wa, wb) = (self.active[ea].winding, self.active[eb].winding);
+            self.hits[self.fill[ea] as usize] = Hit { t: c.t, d: wb };
+            self.fill[ea] += 1;
+            self.hits[self.fill[eb] as usize] = Hit { t: c.t, d: -wa };
+            self.fill[eb] += 1;
+        }
+        let mask = rule_mask(rule);
+        let mut wind: i64 = 0;
+        let cells = &mut self.cells;
+        for (i, a) in self.active.iter_mut().enumerate() {
+            let left = wind;
+            wind += a.winding as i64;
+            let w = inside(wind, mask) as i32 - inside(left, mask) as i32;
+            a.set_weight(w, ya, cells, wf);
+            let hits = &mut self.hits[self.start[i] as usize..self.start[i + 1] as usize];
+            if hits.is_empty() {
+                continue;
+            }
+            insertion_sort_by(hits, |p, q| p.t < q.t);
+            let mut left = left;
+            let mut j = 0;
+            while j < hits.len() {
+                // All the crossings at one parameter act together (edges through one point).
+                let t = hits[j].t;
+                while j < hits.len() && hits[j].t == t {
+                    left += hits[j].d as i64;
+                    j += 1;
+                }
+                let w = inside(left + a.winding as i64, mask) as i32 - inside(left, mask) as i32;
+                a.set_weight(w, ya + (yb - ya) * t, cells, wf);
             }
         }
-        self.cuts.push(0.0);
-        self.cuts.push(1.0);
-        insertion_sort_by(&mut self.cuts, |a, b| a < b);
-        self.cuts.dedup();
-        for c in 0..self.cuts.len() - 1 {
-            let (ta, tb) = (self.cuts[c], self.cuts[c + 1]);
-            let y = if ta == 0.0 { ya } else { ya + (yb - ya) * ta };
-            self.advance_rows(y, row, wf, fin);
-            // Order the piece by x at its middle (no two edges cross inside it). The first
-            // piece keeps the band's order at its top: no crossing comes before it ends.
-            if c > 0 {
-                let tm = 0.5 * (ta + tb);
-                insertion_sort_by(&mut self.active, |a, b| {
-                    a.xa + (a.xb - a.xa) * tm < b.xa + (b.xb - b.xa) * tm
-                });
-            }
-            self.assign(y, rule, wf);
-        }
+        // The bottom order, for the next band.
+        self.spare.clear();
+        self.spare
+            .extend(self.perm.iter().map(|&i| self.active[i as usize]));
+        std::mem::swap(&mut self.active, &mut self.spare);
+        yb
     }
 
     /// Moves the sweep's row down to the one containing `y`: at every row boundary on the
@@ -564,35 +747,38 @@ impl CoverageRasterizer {
         })
     }
 
-    /// Gives the active edges, ordered left to right over a crossing-free (sub-)band that
-    /// starts at `y`, their boundary weights: walking with the winding sum, +1 where the
-    /// fill rule's inside begins, −1 where it ends, 0 elsewhere. An edge whose weight
-    /// changes has its pending piece accumulated down to `y` and a new one started there.
+    /// Gives the active edges, ordered left to right over a crossing-free band that starts
+    /// at `y`, their boundary weights: walking with the winding sum, +1 where the fill
+    /// rule's inside begins, −1 where it ends, 0 elsewhere.
     #[inline(always)]
     fn assign(&mut self, y: f64, rule: FillRule, wf: f64) {
-        // The winding sum's inside test as a mask: non-zero tests every bit, even-odd bit 0.
-        let mask: i64 = match rule {
-            FillRule::NonZero => !0,
-            FillRule::EvenOdd => 1,
-        };
-        debug_assert!((-3..4).all(|k| ((k & mask) != 0) == rule.is_inside(k)));
+        let mask = rule_mask(rule);
         let mut wind: i64 = 0;
-        let mut inside = false;
+        let mut was = false;
         for a in &mut self.active {
             wind += a.winding as i64;
-            let now = wind & mask != 0;
-            let w = now as i32 - inside as i32;
-            inside = now;
-            if a.pw != w {
-                a.flush(y, &mut self.cells, wf);
-                if a.pw == 0 {
-                    a.py = y;
-                    a.px = a.x_at(y);
-                }
-                a.pw = w;
-            }
+            let now = inside(wind, mask);
+            a.set_weight(now as i32 - was as i32, y, &mut self.cells, wf);
+            was = now;
         }
     }
+}
+
+/// The winding sum's inside test as a mask: non-zero tests every bit, even-odd bit 0.
+#[inline(always)]
+fn rule_mask(rule: FillRule) -> i64 {
+    let mask: i64 = match rule {
+        FillRule::NonZero => !0,
+        FillRule::EvenOdd => 1,
+    };
+    debug_assert!((-3..4).all(|k| ((k & mask) != 0) == rule.is_inside(k)));
+    mask
+}
+
+/// Whether winding sum `wind` is inside under the rule of `mask` ([`rule_mask`]).
+#[inline(always)]
+fn inside(wind: i64, mask: i64) -> bool {
+    wind & mask != 0
 }
 
 impl RowAcc {
@@ -887,6 +1073,39 @@ fn insertion_sort_by<T: Copy>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
             j -= 1;
         }
         v[j] = cur;
+    }
+}
+
+/// Sorts a nearly sorted list by a strict "less": insertion sort, O(len + inversions), which
+/// gives up for the standard unstable sort once it has moved more than `4·len + 64`
+/// elements (so that many edges appended at once cost O(len log len), not O(len²)).
+#[inline]
+fn adaptive_sort_by<T: Copy>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
+    let mut budget = 4 * v.len() + 64;
+    for i in 1..v.len() {
+        if !less(&v[i], &v[i - 1]) {
+            continue;
+        }
+        let cur = v[i];
+        let mut j = i;
+        while j > 0 && less(&cur, &v[j - 1]) {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = cur;
+        budget = budget.saturating_sub(i - j);
+        if budget == 0 {
+            v.sort_unstable_by(|a, b| {
+                if less(a, b) {
+                    std::cmp::Ordering::Less
+                } else if less(b, a) {
+                    std::cmp::Ordering::Greater
+                } else {
+                    std::cmp::Ordering::Equal
+                }
+            });
+            return;
+        }
     }
 }
 

@@ -19,6 +19,10 @@ pub enum RasterError {
     },
     /// A parameter outside its documented range.
     OutOfRange(String),
+    /// The input would need more work than a stated limit (for exact coverage,
+    /// [`crate::MAX_SWEEP_WORK`] edge-band steps); nothing was drawn. Supersampling the
+    /// same input stays within its bounds.
+    WorkLimit(String),
     /// Writing an image failed.
     Io(String),
 }
@@ -33,7 +37,7 @@ impl fmt::Display for RasterError {
                 "canvas {width}x{height} exceeds the limit of {} pixels",
                 crate::MAX_PIXELS
             ),
-            RasterError::OutOfRange(msg) => write!(f, "{msg}"),
+            RasterError::OutOfRange(msg) | RasterError::WorkLimit(msg) => write!(f, "{msg}"),
             RasterError::Io(msg) => write!(f, "{msg}"),
         }
     }

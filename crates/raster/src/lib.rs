@@ -90,6 +90,6 @@ pub use path::stroke::{LineCap, LineJoin, Stroke};
 pub use path::{Affine, Path, Polyline, Segment, DEFAULT_TOLERANCE};
 pub use polygon::{
     polygon_coverage, polygon_mask, polygon_spans, polygon_supersample, Antialias,
-    CoverageRasterizer, CoverageRun, FillRule, RunSink, ScanlineFiller,
+    CoverageRasterizer, CoverageRun, FillRule, RunSink, ScanlineFiller, MAX_SWEEP_WORK,
 };
 pub use span::Span;

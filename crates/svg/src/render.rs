@@ -6,7 +6,7 @@
 
 use crate::{SvgError, SvgOptions, Warning};
 use scanray_raster::{fill_bounds, Affine, Antialias, Canvas, Path, PolygonPainter};
-use scanray_raster::{Dash, FillRule, LineCap, LineJoin, Rect, Rgba8, Stroke};
+use scanray_raster::{Dash, FillRule, LineCap, LineJoin, RasterError, Rect, Rgba8, Stroke};
 use usvg::tiny_skia_path::PathSegment;
 
 /// The deepest group nesting rendered with layers (each layer is a canvas-sized buffer, of
@@ -261,7 +261,7 @@ fn path(p: &usvg::Path, ts: &Affine, canvas: &mut Canvas, ctx: &mut Ctx) -> Resu
                 usvg::FillRule::EvenOdd => FillRule::EvenOdd,
             };
             let contours = user.transform(ts).fill_contours(ctx.opts.tolerance)?;
-            fill(&contours, rule, c, canvas, ctx)?;
+            fill(&contours, rule, c, &name, canvas, ctx)?;
         }
     }
     if !stroke_first {
@@ -316,15 +316,18 @@ fn stroke(
         .into_iter()
         .map(|c| c.into_iter().map(|q| ts.apply(q)).collect())
         .collect();
-    fill(&device, FillRule::NonZero, c, canvas, ctx)
+    fill(&device, FillRule::NonZero, c, name, canvas, ctx)
 }
 
 /// Scan-converts contours over their bounding box (clipped to the canvas) and blends them
-/// through [`PolygonPainter`].
+/// through [`PolygonPainter`]. A shape whose exact coverage is over the raster crate's work
+/// limit (which fails before drawing anything) is drawn with 4×4 supersampling instead,
+/// with a warning, so that such a file still renders in bounded time.
 fn fill(
     contours: &[Vec<[f64; 2]>],
     rule: FillRule,
     c: Rgba8,
+    name: &str,
     canvas: &mut Canvas,
     ctx: &mut Ctx,
 ) -> Result<(), SvgError> {
@@ -337,7 +340,20 @@ fn fill(
     ctx.mark(bbox.intersect(&canvas.bounds()));
     // The painter streams exact coverage as runs (solid interiors as span fills) and
     // blends in the chosen space; the bounding box keeps supersampling's mask small.
-    ctx.painter
-        .fill_in(canvas, bbox, contours, rule, c, ctx.opts.aa, ctx.opts.blend)?;
+    let (aa, blend) = (ctx.opts.aa, ctx.opts.blend);
+    match ctx
+        .painter
+        .fill_in(canvas, bbox, contours, rule, c, aa, blend)
+    {
+        Err(RasterError::WorkLimit(why)) if aa == Antialias::Exact => {
+            ctx.warn(format!(
+                "{name}: {why}; drawn with 4x4 supersampling instead"
+            ));
+            let ssaa = Antialias::Supersample(4);
+            ctx.painter
+                .fill_in(canvas, bbox, contours, rule, c, ssaa, blend)?;
+        }
+        r => r?,
+    }
     Ok(())
 }

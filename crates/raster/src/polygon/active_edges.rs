@@ -483,12 +483,18 @@ impl<L: Lane> ActiveEdgeList<L> {
     /// between neighbouring scanlines, where each swap is one crossing of two edges. The
     /// cached NonZero boundaries stay valid when the sequence of windings in list order did
     /// not change (nothing moved, or edges only passed edges of their own winding).
+    ///
+    /// A scanline with many crossings (a scribble, a long self-overlapping stroke) would
+    /// make the insertion sort quadratic in the list's length, so after
+    /// `4·n + 64` moved places it finishes with a stable `O(n log n)` sort instead. Both are
+    /// stable sorts of the same sequence, so the order, and every span, is the same.
     #[inline(never)]
     pub fn sort(&mut self) {
         let n = self.meta.len();
         let mut sl = self.slots();
         let mut mixed = false;
         let mut i = 0;
+        let mut budget = 4 * n + 64;
         // Each time, the next edge left of its predecessor (the prefix before it is sorted).
         while let Some(p) = sl.q[i..n].windows(2).position(|w| w[1] < w[0]) {
             i += p + 1;
@@ -513,6 +519,18 @@ impl<L: Lane> ActiveEdgeList<L> {
             }
             sl.set_lanes(j, cl);
             sl.meta[j] = cm;
+            budget = budget.saturating_sub(i - j);
+            if budget == 0 {
+                let mut all: Vec<(Lanes<L>, EdgeMeta)> =
+                    (0..n).map(|k| (sl.lanes(k), sl.meta[k])).collect();
+                all.sort_by_key(|e| e.0 .0);
+                for (k, (l, m)) in all.into_iter().enumerate() {
+                    sl.set_lanes(k, l);
+                    sl.meta[k] = m;
+                }
+                mixed = true;
+                break;
+            }
         }
         if mixed {
             self.bidx_valid = false;

@@ -295,7 +295,7 @@ impl CoverageRasterizer {
             work += inner as u64 + rows + 1;
         }
         if work > MAX_SWEEP_WORK {
-            return Err(RasterError::OutOfRange(format!(
+            return Err(RasterError::WorkLimit(format!(
                 "exact coverage of {n} edges needs up to {work} edge-band steps, over the limit of \
                  {MAX_SWEEP_WORK} (many long edges with their vertices at many heights, such \
                  as a wide stroke with dashes much shorter than its width: supersample it)"

@@ -29,7 +29,7 @@ mod edge_table;
 mod fill_rule;
 mod scanline;
 
-pub use coverage::{CoverageRasterizer, CoverageRun};
+pub use coverage::{CoverageRasterizer, CoverageRun, MAX_SWEEP_WORK};
 pub use fill_rule::FillRule;
 pub use scanline::{RunSink, ScanlineFiller};
 

@@ -8,8 +8,8 @@ mod fill_oracle;
 use fill_oracle::slab_coverage;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use scanray_raster::polygon::coverage::MAX_SWEEP_WORK;
-use scanray_raster::polygon::CoverageRasterizer;
+use scanray_raster::CoverageRasterizer;
+use scanray_raster::MAX_SWEEP_WORK;
 use scanray_raster::{polygon_coverage, FillRule, RasterError, Rect};
 
 const TOL: f64 = 1.0 / 1024.0;
@@ -169,7 +169,7 @@ fn edge_band_limit_fails_before_output() {
         .unwrap_err();
     assert_eq!(calls, 0);
     assert_eq!(r.work_units(), 0);
-    let RasterError::OutOfRange(msg) = &e else {
+    let RasterError::WorkLimit(msg) = &e else {
         panic!("{e:?}")
     };
     assert!(

@@ -295,3 +295,27 @@ fn painter_output_equals_per_pixel_mask_blending() {
         }
     }
 }
+
+/// A shape whose exact coverage is over the raster crate's work limit (a 200-wide stroke
+/// with 0.01-long dashes: hundreds of thousands of edges, each spanning many vertex
+/// heights) is drawn with 4×4 supersampling and a warning, not dropped and not an error:
+/// the result equals rendering the whole file with `Supersample(4)`.
+#[test]
+fn shapes_over_the_exact_work_limit_fall_back_to_supersampling() {
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="256" height="256">
+        <circle id="ring" cx="128" cy="128" r="80" fill="none" stroke="black"
+                stroke-width="100" stroke-dasharray="0.01"/></svg>"#;
+    let (exact, warnings) = render_svg(svg.as_bytes(), &SvgOptions::default()).unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let w = &warnings[0].message;
+    assert!(w.starts_with("path 'ring': ") && w.contains("4x4 supersampling"), "{w}");
+    let ssaa = SvgOptions {
+        aa: Antialias::Supersample(4),
+        ..SvgOptions::default()
+    };
+    let (reference, none) = render_svg(svg.as_bytes(), &ssaa).unwrap();
+    assert!(none.is_empty(), "{none:?}");
+    assert!(exact.data() == reference.data());
+    // Something was drawn: the ring's pixels are not all transparent.
+    assert!(exact.data().chunks(4).any(|p| p[3] > 0));
+}

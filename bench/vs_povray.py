@@ -8,7 +8,7 @@ SCANRAY_BIN=path/to/scanray skips the cargo build.
 Installs what is missing: POV-Ray with `apt-get update && apt-get install -y povray`,
 Pillow and numpy with pip. Builds scanray in release mode with cargo.
 
-Each scanray scene is converted to POV-Ray SDL with the mapping of issue 4:
+Each scanray scene is converted to POV-Ray SDL with this mapping:
   k_a -> finish ambient, with global ambient_light = the scene's I_a
   k_d -> diffuse, brilliance 1;  k_s -> phong;  n -> phong_size;  k_r -> reflection
   k_t, ior -> pigment transmit k_t with interior { ior }, ambient and diffuse divided by

@@ -60,7 +60,7 @@ pub fn snapped(contours: &[Vec<[f64; 2]>]) -> Vec<Vec<(i64, i64)>> {
         .collect()
 }
 
-/// Winding number of pixel centre (x, y) by the rule, on snapped vertices, exactly.
+/// Winding number of pixel centre (x, y) by the sampling rule of docs/raster-fill.md, on snapped vertices, exactly.
 pub fn winding_at(sc: &[Vec<(i64, i64)>], x: i64, y: i64) -> i64 {
     let (px, py) = (x as i128 * 256, y as i128 * 256);
     let mut w = 0i64;

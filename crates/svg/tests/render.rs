@@ -308,7 +308,10 @@ fn shapes_over_the_exact_work_limit_fall_back_to_supersampling() {
     let (exact, warnings) = render_svg(svg.as_bytes(), &SvgOptions::default()).unwrap();
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     let w = &warnings[0].message;
-    assert!(w.starts_with("path 'ring': ") && w.contains("4x4 supersampling"), "{w}");
+    assert!(
+        w.starts_with("path 'ring': ") && w.contains("4x4 supersampling"),
+        "{w}"
+    );
     let ssaa = SvgOptions {
         aa: Antialias::Supersample(4),
         ..SvgOptions::default()

@@ -1,5 +1,5 @@
-from . import draw as draw, svg as svg, trace as trace
+from . import draw as draw, explain as explain, svg as svg, trace as trace
 from ._scanray import Canvas as Canvas
 
-__all__ = ["Canvas", "draw", "svg", "trace"]
+__all__ = ["Canvas", "draw", "explain", "svg", "trace"]
 __version__: str

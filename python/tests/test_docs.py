@@ -8,6 +8,7 @@ import pytest
 
 import scanray
 import scanray.draw
+import scanray.explain
 import scanray.svg
 import scanray.trace
 
@@ -38,7 +39,7 @@ def test_readme_python_block_runs(root, monkeypatch):
     assert env["prim"].shape == (1,)
 
 
-@pytest.mark.parametrize("mod", [scanray.draw, scanray.svg, scanray.trace])
+@pytest.mark.parametrize("mod", [scanray.draw, scanray.svg, scanray.trace, scanray.explain])
 def test_docstring_examples(mod):
     res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert res.attempted > 0
@@ -46,7 +47,7 @@ def test_docstring_examples(mod):
 
 
 def test_every_public_function_has_a_numpy_style_docstring():
-    for mod in (scanray.draw, scanray.svg, scanray.trace):
+    for mod in (scanray.draw, scanray.svg, scanray.trace, scanray.explain):
         for name in mod.__all__:
             obj = getattr(mod, name)
             if isinstance(obj, type):

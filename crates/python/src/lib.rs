@@ -9,6 +9,7 @@
 mod canvas;
 mod draw;
 mod errors;
+mod explain;
 mod mesh;
 mod svg;
 mod trace;
@@ -24,5 +25,6 @@ fn _scanray(m: &Bound<'_, PyModule>) -> PyResult<()> {
     svg::register(m)?;
     trace::register(m)?;
     mesh::register(m)?;
+    explain::register(m)?;
     Ok(())
 }

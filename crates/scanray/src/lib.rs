@@ -9,11 +9,13 @@
 //! - [`scene`]: TOML scene files.
 //! - [`mesh`]: OBJ and PLY meshes.
 //! - [`svg`]: SVG input.
+//! - [`explain`]: step-by-step traces of the raster algorithms (`scanray explain`).
 //! - [`npy`]: NumPy `.npy` float arrays (the ray batches of `scanray rays`).
 #![forbid(unsafe_code)]
 
 pub mod npy;
 
+pub use scanray_explain as explain;
 pub use scanray_mesh as mesh;
 pub use scanray_raster as raster;
 pub use scanray_scene as scene;

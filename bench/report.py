@@ -167,9 +167,21 @@ def performance_md():
     return "\n".join(out)
 
 
+def readme_row(what, r, cmd):
+    """One row; `r` is a ratio or a (least, greatest) pair of ratios."""
+    cell = f"{r[0]:.2f}-{r[1]:.2f}×" if isinstance(r, tuple) else f"{r:.2f}×"
+    return f"| {what} | {cell} | `{cmd}` |"
+
+
+def span(xs):
+    return (min(xs), max(xs))
+
+
 def readme_block():
-    """The README's one short table: the headline ratio of each comparison."""
-    out = ["| comparison | scanray is | reproduce |", "|---|---|---|"]
+    """The README's one short table: the headline ratios of each comparison (the full
+    tables are in docs/performance.md)."""
+    out = ["| comparison | peer time / scanray time (> 1: scanray is faster) | reproduce |",
+           "|---|---:|---|"]
     raster = results.load("raster")
     if raster:
         rows = {label: (s, p) for label, s, p in raster_rows(raster)}
@@ -178,28 +190,41 @@ def readme_block():
             s, p = rows.get(label, (None, {}))
             ts = p.get("tiny-skia")
             if s and ts:
-                out.append(f"| {label} vs tiny-skia | {ts / s:.2f}× faster | `python3 bench/raster.py` |")
+                out.append(readme_row(f"{label} vs tiny-skia", ts / s, "python3 bench/raster.py"))
     pov = results.load("povray")
     if pov:
-        big = [r for r in pov["rows"] if r["threads"] == 1]
-        if big:
-            size = max((r["width"] * r["height"], r["width"], r["height"]) for r in big)
-            big = [r for r in big if r["width"] * r["height"] == size[0]]
-            lo = min(r["povray_wall"] / r["scanray_wall"] for r in big)
-            hi = max(r["povray_wall"] / r["scanray_wall"] for r in big)
-            out.append(f"| ray tracing vs POV-Ray 3.7, {size[1]}×{size[2]}, 1 thread, {len(big)} scenes "
-                       f"| {lo:.2f}-{hi:.2f}× faster | `python3 bench/vs_povray.py` |")
+        one = [r for r in pov["rows"] if r["threads"] == 1]
+        if one:
+            size = max(r["width"] * r["height"] for r in one)
+            big = [r for r in one if r["width"] * r["height"] == size]
+            out.append(readme_row(
+                f"ray tracing vs POV-Ray 3.7, {big[0]['width']}×{big[0]['height']}, 1 thread, "
+                f"{len(big)} example scenes",
+                span([r["povray_wall"] / r["scanray_wall"] for r in big]),
+                "python3 bench/vs_povray.py"))
     emb = results.load("embree")
     if emb:
-        rs = [r["scanray_1t"] / r["embree_1t"] for r in emb["rays"]]
-        out.append(f"| ray queries vs Embree, 1 thread, bunny + armadillo, primary/incoherent/shadow "
-                   f"| {min(rs):.2f}-{max(rs):.2f}× Embree's rate | `python3 bench/vs_embree.py` |")
+        out.append(readme_row(
+            "ray queries vs Embree, 1 thread, bunny and armadillo, primary/incoherent/shadow",
+            span([r["scanray_1t"] / r["embree_1t"] for r in emb["rays"]]),
+            "python3 bench/vs_embree.py"))
     py = results.load("python")
     if py:
-        for r in py["rows"]:
-            if r.get("headline"):
-                out.append(f"| {r['section']}: {r['case']} vs {r['peer']} "
-                           f"| {r['peer_ns'] / r['scanray_ns']:.2f}× faster | `python3 bench/vs_python.py` |")
+        cmd = ".venv/bin/python bench/vs_python.py"
+        rows = py["rows"]
+        draw = [r for r in rows if r["section"] == "draw" and r["peer"] == "skimage"]
+        if draw:
+            out.append(readme_row("Python `scanray.draw` vs `skimage.draw` (7 cases)",
+                                  span([r["peer_ns"] / r["scanray_ns"] for r in draw]), cmd))
+        for r in rows:
+            if r["section"] == "fill" and r["case"] == "fill star 256^2, antialiased":
+                out.append(readme_row(f"Python AA polygon fill 256² vs {r['peer']}",
+                                      r["peer_ns"] / r["scanray_ns"], cmd))
+        rays = [r for r in rows if r["section"] == "rays" and r["peer"] == "embreex"
+                and "1 thread" in r["case"]]
+        if rays:
+            out.append(readme_row("Python `scanray.Mesh.intersect` vs embreex, 1 thread",
+                                  span([r["peer_ns"] / r["scanray_ns"] for r in rays]), cmd))
     return "\n".join(out)
 
 

@@ -33,6 +33,9 @@ import timeit
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from rays import incoherent_rays, primary_rays  # noqa: E402
+
 REPEATS = 5
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DATA = os.path.join(os.path.dirname(ROOT), "shared", "data", "meshes")
@@ -49,33 +52,6 @@ def _best(fn, repeats):
     t = timeit.Timer(fn)
     n, _ = t.autorange()
     return min(t.repeat(repeat=repeats, number=n)) / n
-
-
-def _normalize(v):
-    return v / np.linalg.norm(v, axis=1, keepdims=True)
-
-
-def primary_rays(lo, hi, w=640, h=480, fov=40.0):
-    c = (lo + hi) / 2
-    r = np.linalg.norm(hi - lo) / 2
-    dist = r / np.sin(np.radians(fov) / 2) * 0.9
-    eye = c + np.array([0.0, 0.0, dist])
-    half_h = np.tan(np.radians(fov) / 2)
-    half_w = half_h * w / h
-    ys, xs = np.mgrid[0:h, 0:w]
-    px = (2 * (xs + 0.5) / w - 1) * half_w
-    py = (1 - 2 * (ys + 0.5) / h) * half_h
-    d = np.stack([px.ravel(), py.ravel(), -np.ones(w * h)], axis=1)
-    o = np.broadcast_to(eye, d.shape)
-    return np.ascontiguousarray(o, dtype=np.float32), _normalize(d).astype(np.float32)
-
-
-def incoherent_rays(lo, hi, rng, n):
-    c = (lo + hi) / 2
-    r = np.linalg.norm(hi - lo) / 2
-    o = c + r * _normalize(rng.normal(size=(n, 3)))
-    target = lo + (hi - lo) * rng.random((n, 3))
-    return o.astype(np.float32), _normalize(target - o).astype(np.float32)
 
 
 def rays_cases(quick=False):

@@ -14,6 +14,7 @@ const CASES: &[(&str, u32, u32)] = &[
     ("cornell", 128, 128),
     ("glass_mirror", 160, 120),
     ("polygons", 160, 120),
+    ("mirrors", 160, 120),
 ];
 
 #[test]

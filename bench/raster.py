@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Run the raster criterion benches (scanray beside tiny-skia and embedded-graphics in the
-same groups) and keep their medians in bench/results/raster.json.
+"""Run the raster criterion benches (scanray beside tiny-skia, vello_cpu and embedded-graphics
+in the same groups) and keep their medians in bench/results/raster.json.
 
     python3 bench/raster.py [--quick]
 
@@ -41,8 +41,11 @@ def main():
     quick = "--quick" in sys.argv
     cmd = COMMAND.format(m="0.5" if quick else "1.5")
     print(cmd, flush=True)
-    subprocess.check_call(cmd, shell=True, cwd=ROOT)
-    groups = collect(os.path.join(ROOT, "target", "criterion"))
+    # Criterion writes where CRITERION_HOME says; without it, where `cargo metadata` puts the
+    # target directory, which some cargo set-ups resolve per package instead.
+    home = os.path.join(ROOT, "target", "criterion")
+    subprocess.check_call(cmd, shell=True, cwd=ROOT, env=dict(os.environ, CRITERION_HOME=home))
+    groups = collect(home)
     if not quick:
         results.save("raster", cmd, {"groups": groups})
 

@@ -71,19 +71,22 @@ def raster_rows(run):
         for case, label in FILL_CASES:
             s = t.get(f"scanray/{case}")
             rows.append((("AA " if aa else "aliased ") + label, s,
-                         {"tiny-skia": t.get(f"tiny-skia/{case}")}))
+                         {"tiny-skia": t.get(f"tiny-skia/{case}"),
+                          "vello_cpu": t.get(f"vello_cpu/{case}")}))
     return rows
 
 
 def raster_table(run):
-    out = ["| benchmark | scanray | tiny-skia | embedded-graphics | vs tiny-skia | vs e-g |",
-           "|---|---:|---:|---:|---:|---:|"]
+    out = ["| benchmark | scanray | tiny-skia | vello_cpu | embedded-graphics | vs tiny-skia "
+           "| vs vello_cpu | vs e-g |",
+           "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for label, s, peers in raster_rows(run):
         if s is None:
             continue
-        ts, eg = peers.get("tiny-skia"), peers.get("embedded-graphics")
-        out.append(f"| {label} | {fmt_time(s)} | {fmt_time(ts)} | {fmt_time(eg)} "
-                   f"| {ratio(ts, s)} | {ratio(eg, s) if eg else '–'} |")
+        ts, vc, eg = (peers.get(k) for k in ("tiny-skia", "vello_cpu", "embedded-graphics"))
+        out.append(f"| {label} | {fmt_time(s)} | {fmt_time(ts)} | {fmt_time(vc)} | {fmt_time(eg)} "
+                   f"| {ratio(ts, s)} | {ratio(vc, s) if vc else '–'} "
+                   f"| {ratio(eg, s) if eg else '–'} |")
     return out
 
 
@@ -118,6 +121,23 @@ def embree_table(run):
     return out
 
 
+def accel_table(run):
+    out = ["| mesh / rays | scanray batch | scanray one ray at a time | tinybvh BVH8_CPU (SAH) "
+           "| tinybvh BVH8_CPU (HQ) | obvhs CWBVH | vs best tinybvh | vs obvhs |",
+           "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for group, t in sorted(run["groups"].items(), reverse=True):
+        s = t.get("batch")
+        if s is None:
+            continue
+        tiny = [t[k] for k in ("tinybvh BVH8_CPU SAH", "tinybvh BVH8_CPU HQ") if k in t]
+        ob = t.get("obvhs CWBVH")
+        out.append(f"| {group.removeprefix('accel/')} | {fmt_time(s)} | {fmt_time(t.get('one_ray'))} "
+                   f"| {fmt_time(t.get('tinybvh BVH8_CPU SAH'))} "
+                   f"| {fmt_time(t.get('tinybvh BVH8_CPU HQ'))} | {fmt_time(ob)} "
+                   f"| {ratio(min(tiny), s) if tiny else '–'} | {ratio(ob, s)} |")
+    return out
+
+
 def python_table(run):
     out = ["| section | case | scanray | peer | peer time | ratio (peer / scanray) |",
            "|---|---|---:|---|---:|---:|"]
@@ -140,11 +160,13 @@ def resvg_table(run):
 
 
 SECTIONS = [
-    ("raster", "2D rasterization against tiny-skia and embedded-graphics",
+    ("raster", "2D rasterization against tiny-skia, vello_cpu and embedded-graphics",
      "Criterion, every contender in the same group and run; times are medians. Ratio = peer "
      "time / scanray time (> 1: scanray is faster). AA rows compare scanray's exact-area "
-     "coverage with tiny-skia's 4×4 supersampling; aliased fills go through each library's "
-     "path fill.", "python3 bench/raster.py", raster_table),
+     "coverage with tiny-skia's 4×4 supersampling and vello_cpu's sparse-strip coverage "
+     "(one vello_cpu fill is reset, fill, flush and render, single-threaded, u8 pipeline); "
+     "aliased fills go through each library's path fill (vello_cpu's is its coverage "
+     "threshold, which costs what its AA costs).", "python3 bench/raster.py", raster_table),
     ("povray", "Ray tracing against POV-Ray 3.7",
      "Each `examples/scenes/*.toml` converted to POV-Ray SDL and rendered by both programs; "
      "whole-process times (POV-Ray `+WTn`, `scanray --threads n`). Ratio = POV-Ray time / "
@@ -155,6 +177,14 @@ SECTIONS = [
      "both pinned to one CPU for the single-thread columns; scanray's time is its batch call "
      "(I/O excluded), repetitions interleaved, best of three. Ratio = scanray Mrays/s / "
      "Embree Mrays/s.", "python3 bench/vs_embree.py", embree_table),
+    ("accel", "Ray queries against tinybvh and obvhs (Rust, in process)",
+     "Criterion, one thread, the same float32 rays on the Stanford bunny (69 451 triangles; "
+     "320×240 camera rays and 100 000 incoherent rays), every contender in the same group; "
+     "each peer's hits are checked against scanray's before timing. tinybvh (C++ through "
+     "tinybvh-rs) on its 8-wide AVX2 layout from its binned-SAH and its spatial-split "
+     "builds, obvhs on its compressed 8-wide BVH from its best build preset, both one ray "
+     "per call; scanray's batch call and its one-ray call. Ratio = peer time / scanray batch "
+     "time.", "python3 bench/accel.py", accel_table),
     ("resvg", "SVG files against resvg",
      "Every SVG of the copied half of resvg's test suite rendered to PNG at its reference "
      "width by `scanray draw` and by the resvg 0.48 CLI, whole processes alternating file by "
@@ -210,6 +240,9 @@ def readme_block():
             ts = p.get("tiny-skia")
             if s and ts:
                 out.append(readme_row(f"{label} vs tiny-skia", ts / s, "python3 bench/raster.py"))
+            vc = p.get("vello_cpu")
+            if s and vc and label.startswith("AA "):
+                out.append(readme_row(f"{label} vs vello_cpu 0.5", vc / s, "python3 bench/raster.py"))
     pov = results.load("povray")
     if pov:
         one = [r for r in pov["rows"] if r["threads"] == 1]
@@ -227,6 +260,15 @@ def readme_block():
             "ray queries vs Embree, 1 thread, bunny and armadillo, primary/incoherent/shadow",
             span([r["scanray_1t"] / r["embree_1t"] for r in emb["rays"]]),
             "python3 bench/vs_embree.py"))
+    ac = results.load("accel")
+    if ac:
+        for peer, keys in [("tinybvh", ("tinybvh BVH8_CPU SAH", "tinybvh BVH8_CPU HQ")),
+                           ("obvhs", ("obvhs CWBVH",))]:
+            rs = [min(t[k] for k in keys if k in t) / t["batch"] for t in ac["groups"].values()
+                  if "batch" in t and any(k in t for k in keys)]
+            if rs:
+                out.append(readme_row(f"ray queries vs {peer} (Rust, 1 thread, bunny, primary and "
+                                      "incoherent)", span(rs), "python3 bench/accel.py"))
     rv = results.load("resvg")
     if rv:
         t = rv["total"]

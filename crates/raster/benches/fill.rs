@@ -1,9 +1,14 @@
-//! Polygon fill: scanray against tiny-skia 0.11, peers in the same criterion group, on the
-//! shapes of Blend2D's bl_bench (FillRectU/A, FillPolyNZi10, FillPolyEOi40, StrokePoly).
+//! Polygon fill: scanray against tiny-skia 0.11 and vello_cpu 0.5, peers in the same
+//! criterion group, on the shapes of Blend2D's bl_bench (FillRectU/A, FillPolyNZi10,
+//! FillPolyEOi40, StrokePoly).
 //!
-//! Both contenders fill an opaque colour into a real 512×512 RGBA8 buffer; geometry is
-//! identical (tiny-skia's pixel (0,0) covers [0,1]², ours is centred on (0,0), so tiny-skia
-//! gets every coordinate plus ½). Run:
+//! Every contender fills an opaque colour into a real 512×512 RGBA8 buffer; geometry is
+//! identical (tiny-skia's and vello_cpu's pixel (0,0) covers [0,1]², ours is centred on
+//! (0,0), so they get every coordinate plus ½). vello_cpu records commands and rasterizes
+//! them at `render`, so one of its fills is reset, fill, flush and render (single-threaded,
+//! its u8 pipeline, composited over the existing pixels: `TargetInit::SrcOver`); its aliased
+//! mode is its coverage threshold (`set_aliasing_threshold(Some(128))`), which its docs say
+//! costs the same as AA. Run:
 //! `cargo bench -p scanray-raster --bench fill -- --warm-up-time 1 --measurement-time 3`
 //!
 //! The `convenience_*` groups put the public free functions beside the painter on the same
@@ -54,6 +59,101 @@ fn skia_polyline(c: &[[f64; 2]]) -> tiny_skia::Path {
         pb.line_to(p[0] as f32 + 0.5, p[1] as f32 + 0.5);
     }
     pb.finish().unwrap()
+}
+
+fn vello_path(c: &[[f64; 2]], close: bool) -> vello_cpu::kurbo::BezPath {
+    let mut p = vello_cpu::kurbo::BezPath::new();
+    p.move_to((c[0][0] + 0.5, c[0][1] + 0.5));
+    for q in &c[1..] {
+        p.line_to((q[0] + 0.5, q[1] + 0.5));
+    }
+    if close {
+        p.close_path();
+    }
+    p
+}
+
+/// One vello_cpu draw (fill or stroke) from a fresh recording to pixels, as a user of its
+/// immediate-looking API pays for it.
+struct Vello {
+    ctx: vello_cpu::RenderContext,
+    pixmap: vello_cpu::Pixmap,
+    resources: vello_cpu::Resources,
+}
+
+impl Vello {
+    fn new() -> Vello {
+        Vello {
+            ctx: vello_cpu::RenderContext::new(W as u16, W as u16),
+            pixmap: vello_cpu::Pixmap::new(W as u16, W as u16),
+            resources: vello_cpu::Resources::new(),
+        }
+    }
+
+    fn draw(&mut self, path: &vello_cpu::kurbo::BezPath, aa: bool, rule: FillRule, stroke: bool) {
+        let ctx = &mut self.ctx;
+        ctx.reset();
+        ctx.set_paint(
+            vello_cpu::color::AlphaColor::<vello_cpu::color::Srgb>::from_rgb8(
+                COLOR.r, COLOR.g, COLOR.b,
+            ),
+        );
+        ctx.set_aliasing_threshold(if aa { None } else { Some(128) });
+        ctx.set_fill_rule(match rule {
+            FillRule::NonZero => vello_cpu::peniko::Fill::NonZero,
+            FillRule::EvenOdd => vello_cpu::peniko::Fill::EvenOdd,
+        });
+        if stroke {
+            ctx.set_stroke(
+                vello_cpu::kurbo::Stroke::new(5.0)
+                    .with_join(vello_cpu::kurbo::Join::Miter)
+                    .with_miter_limit(4.0)
+                    .with_caps(vello_cpu::kurbo::Cap::Butt),
+            );
+            ctx.stroke_path(path);
+        } else {
+            ctx.fill_path(path);
+        }
+        ctx.flush();
+        ctx.render_with(
+            &mut self.pixmap,
+            &mut self.resources,
+            vello_cpu::RasterizerSettings {
+                target_init: vello_cpu::TargetInit::SrcOver,
+                ..Default::default()
+            },
+        );
+    }
+}
+
+/// A peer that draws something else is no peer: before timing, the total alpha vello_cpu
+/// leaves on a clear pixmap must match scanray's exact coverage within 1% (plus a few
+/// pixels of rounding).
+fn same_area_as_vello(
+    contours: &[Vec<[f64; 2]>],
+    rule: FillRule,
+    path: &vello_cpu::kurbo::BezPath,
+    name: &str,
+) {
+    let mut vello = Vello::new();
+    vello.draw(path, true, rule, false);
+    let theirs: f64 = vello.pixmap.data().iter().map(|p| p.a as f64).sum();
+    let mut canvas = Canvas::new(W, W).unwrap();
+    PolygonPainter::new()
+        .fill(
+            &mut canvas,
+            contours,
+            rule,
+            COLOR,
+            Antialias::Exact,
+            BlendSpace::Srgb,
+        )
+        .unwrap();
+    let ours: f64 = canvas.data().chunks_exact(4).map(|p| p[3] as f64).sum();
+    assert!(
+        (theirs - ours).abs() <= 0.01 * ours + 4.0 * 255.0,
+        "{name}: vello_cpu's alpha sum {theirs} differs from scanray's {ours}"
+    );
 }
 
 fn paint(aa: bool) -> tiny_skia::Paint<'static> {
@@ -126,6 +226,14 @@ fn fills(c: &mut Criterion) {
                         None,
                     )
                 })
+            });
+            let mut vello = Vello::new();
+            let vp = vello_path(poly, true);
+            if aa {
+                same_area_as_vello(&contours, *rule, &vp, name);
+            }
+            g.bench_function(BenchmarkId::new("vello_cpu", name), |b| {
+                b.iter(|| vello.draw(black_box(&vp), aa, *rule, false))
             });
         }
         // tiny-skia's dedicated rect call (Blend2D's FillRectU/A use their rect calls), next
@@ -219,6 +327,11 @@ fn fills(c: &mut Criterion) {
                     None,
                 )
             })
+        });
+        let mut vello = Vello::new();
+        let vp = vello_path(&line, false);
+        g.bench_function(BenchmarkId::new("vello_cpu", "stroke10_w5"), |b| {
+            b.iter(|| vello.draw(black_box(&vp), aa, FillRule::NonZero, true))
         });
         g.finish();
     }

@@ -15,6 +15,7 @@ use numpy::ndarray::ArrayViewMut3;
 use numpy::{PyArray3, PyArrayMethods, PyReadonlyArray2};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use pyo3::types::{PyList, PyTuple};
 use scanray::raster::{
     Antialias, BlendSpace, Canvas as RasterCanvas, Dash, FillRule, LineCap, LineJoin,
     PolygonPainter, Polyline, Rgba8, Stroke,
@@ -23,9 +24,20 @@ use std::path::PathBuf;
 
 /// A straight sRGB colour from a Python sequence of 3 or 4 integers in 0..=255.
 pub fn color_of(obj: &Bound<'_, PyAny>) -> PyResult<Rgba8> {
-    let v: Vec<i64> = obj.extract().map_err(|_| {
-        PyTypeError::new_err("color must be a sequence of 3 or 4 integers in 0..=255")
-    })?;
+    // A tuple or list of ints is read in place (the common case, a few hundred ns cheaper
+    // than the generic sequence extraction); anything else goes through it.
+    let v: Vec<i64> = if let Ok(t) = obj.downcast::<PyTuple>() {
+        t.iter()
+            .map(|c| c.extract::<i64>())
+            .collect::<PyResult<_>>()
+    } else if let Ok(l) = obj.downcast::<PyList>() {
+        l.iter()
+            .map(|c| c.extract::<i64>())
+            .collect::<PyResult<_>>()
+    } else {
+        obj.extract()
+    }
+    .map_err(|_| PyTypeError::new_err("color must be a sequence of 3 or 4 integers in 0..=255"))?;
     if !(v.len() == 3 || v.len() == 4) || v.iter().any(|c| !(0..=255).contains(c)) {
         return Err(errors::value(format!(
             "color {v:?} must be 3 or 4 integers in 0..=255"
@@ -58,7 +70,11 @@ pub fn antialias(name: &str) -> PyResult<Antialias> {
 
 /// Contours from one (N, 2) array or a list of them, checked for finite values.
 fn contours_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<[f64; 2]>>> {
-    let np = obj.py().import("numpy")?;
+    // The common case, one float64 (N, 2) array, needs no numpy call.
+    if let Ok(a) = obj.downcast::<numpy::PyArray2<f64>>() {
+        return Ok(vec![points_of(a.readonly())?]);
+    }
+    let np = crate::numpy_module(obj.py())?;
     let one = |o: &Bound<'_, PyAny>| -> PyResult<Vec<[f64; 2]>> {
         if let Ok(a) = o.downcast::<numpy::PyArray2<f64>>() {
             return points_of(a.readonly());
@@ -78,7 +94,7 @@ fn contours_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<[f64; 2]>>> {
         points_of(a)
     };
     // A list whose first item is itself 2-D is a list of contours.
-    let is_list_of_contours = obj.is_instance_of::<pyo3::types::PyList>()
+    let is_list_of_contours = obj.is_instance_of::<PyList>()
         && obj.len()? > 0
         && np
             .call_method1("ndim", (obj.get_item(0)?,))?

@@ -15,6 +15,16 @@ mod svg;
 mod trace;
 
 use pyo3::prelude::*;
+use pyo3::sync::GILOnceCell;
+
+/// The numpy module, imported once: `PyImport_Import` on every call builds an argument
+/// tuple and globals dict and costs about as much as drawing a small polygon.
+pub(crate) fn numpy_module(py: Python<'_>) -> PyResult<&Bound<'_, PyModule>> {
+    static NUMPY: GILOnceCell<Py<PyModule>> = GILOnceCell::new();
+    Ok(NUMPY
+        .get_or_try_init(py, || py.import("numpy").map(Bound::unbind))?
+        .bind(py))
+}
 
 /// The extension module.
 #[pymodule]

@@ -107,7 +107,7 @@ fn float_rows<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<FloatArray<'
     let arr: Bound<'py, PyUntypedArray> = match obj.downcast::<PyUntypedArray>() {
         Ok(a) => a.clone(),
         Err(_) => {
-            let np = py.import("numpy")?;
+            let np = crate::numpy_module(py)?;
             let a = np
                 .getattr("asarray")?
                 .call1((obj, "float64"))
@@ -171,7 +171,7 @@ fn shape_str(shape: &[usize]) -> String {
 /// against `nv` vertices.
 fn face_rows(obj: &Bound<'_, PyAny>, nv: usize) -> PyResult<Vec<[u32; 3]>> {
     let py = obj.py();
-    let np = py.import("numpy")?;
+    let np = crate::numpy_module(py)?;
     let arr: Bound<'_, PyUntypedArray> = match obj.downcast::<PyUntypedArray>() {
         Ok(a) => a.clone(),
         Err(_) => np

@@ -368,6 +368,8 @@ pub fn parse_with(data: &[u8], opts: &SvgOptions) -> Result<(usvg::Tree, Vec<War
     let xml_opt = usvg::roxmltree::ParsingOptions {
         allow_dtd: true,
         nodes_limit: XML_NODES as u32,
+        // External entities are never resolved: no file or URL is read through the DOCTYPE.
+        entity_resolver: None,
     };
     let doc = usvg::roxmltree::Document::parse_with_options(text, xml_opt).map_err(|e| {
         let pos = e.pos();

@@ -568,3 +568,46 @@ fn clip_paths_and_masks_cut_the_content() {
         assert!((px(&c, x, 2).a as i32 - 128).abs() <= 1, "alpha {x}");
     }
 }
+
+/// A nested `<svg>` is one group: its `transform` and `opacity` apply once (usvg before 0.48
+/// wrapped it in a second group carrying both again).
+#[test]
+fn nested_svg_applies_its_transform_and_opacity_once() {
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+        <svg width="5" height="5" overflow="visible" opacity="0.5" transform="translate(5 5)">
+          <rect width="5" height="5" fill="#000000"/>
+        </svg></svg>"##,
+    );
+    assert_eq!(px(&c, 7, 7).a, 128);
+    assert_eq!(px(&c, 12, 12).a, 0);
+}
+
+/// `font-variation-settings` reaches the variable font's outlines: a heavier `wght` draws
+/// more ink than the default instance.
+#[test]
+fn font_variation_settings_select_the_instance() {
+    let mut fonts = scanray_svg::Fonts::new();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/resvg-suite/fonts");
+    fonts.load_dir(&dir).unwrap();
+    let ink = |settings: &str| -> u64 {
+        let svg = format!(
+            r##"<svg xmlns="http://www.w3.org/2000/svg" width="200" height="60">
+            <text x="10" y="45" font-family="Roboto Flex" font-size="40"
+                  style="font-variation-settings: {settings}">Bold</text></svg>"##
+        );
+        let opts = SvgOptions {
+            fonts: fonts.clone(),
+            ..SvgOptions::default()
+        };
+        let (c, w) = render_svg(svg.as_bytes(), &opts).unwrap();
+        assert!(w.is_empty(), "{w:?}");
+        (0..c.height() as i32)
+            .flat_map(|y| (0..c.width() as i32).map(move |x| (x, y)))
+            .map(|(x, y)| u64::from(px(&c, x, y).a))
+            .sum()
+    };
+    let (regular, bold) = (ink("normal"), ink("'wght' 700"));
+    assert!(regular > 0);
+    assert!(bold as f64 > 1.2 * regular as f64, "{regular} {bold}");
+}

@@ -6,7 +6,7 @@
 //!   (one stop, zero-length vector, zero radius) into solid colours. Each stop's alpha is
 //!   `stop-opacity × fill-/stroke-opacity`, rounded to 8 bits; the gradient is placed by
 //!   `device · path transform · gradientTransform`, and a radial gradient's focal circle
-//!   has radius 0 at `(fx, fy)`.
+//!   has radius `fr` at `(fx, fy)`.
 //! - Patterns: the tile (`pattern.root()`, in tile space after usvg's viewBox and content
 //!   units) is rendered into its own canvas at the device scale of the pattern's
 //!   transform — `(|col 0|, |col 1|)` of `device · path transform · patternTransform` —
@@ -119,7 +119,7 @@ pub(crate) fn resolve<'a>(paint: &'a usvg::Paint, opacity: f32, ts: &Affine) -> 
             let to_device = ts.then_after(&affine(g.transform()));
             Gradient::radial(
                 [g.fx() as f64, g.fy() as f64],
-                0.0,
+                g.fr().get() as f64,
                 [g.cx() as f64, g.cy() as f64],
                 g.r().get() as f64,
                 &stops(g, opacity),

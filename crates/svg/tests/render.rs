@@ -611,3 +611,24 @@ fn font_variation_settings_select_the_instance() {
     assert!(regular > 0);
     assert!(bold as f64 > 1.2 * regular as f64, "{regular} {bold}");
 }
+
+/// A radial gradient's focal radius `fr` (SVG 2): with the focal point at the centre, the
+/// gradient runs from the circle of radius `fr` (offset 0) to `r`, so `t = (d − fr)/(r − fr)`
+/// at distance `d`, padded inside the focal circle.
+#[test]
+fn radial_gradients_start_at_the_focal_radius() {
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">
+        <radialGradient id="g" gradientUnits="userSpaceOnUse" cx="20" cy="20" r="20" fr="10">
+          <stop offset="0" stop-color="#000000"/><stop offset="1" stop-color="#ffffff"/>
+        </radialGradient>
+        <rect width="40" height="40" fill="url(#g)"/></svg>"##,
+    );
+    for x in [20, 24, 28, 31, 34, 37] {
+        // Pixel (x, 19)'s centre is at (x + ½, 19.5) in SVG units.
+        let d = (x as f64 + 0.5 - 20.0).hypot(0.5);
+        let want = 255.0 * ((d - 10.0) / 10.0).clamp(0.0, 1.0);
+        let got = px(&c, x, 19).r as f64;
+        assert!((got - want).abs() <= 2.0, "x {x}: {got} vs {want}");
+    }
+}

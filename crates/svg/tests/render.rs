@@ -612,6 +612,35 @@ fn font_variation_settings_select_the_instance() {
     assert!(bold as f64 > 1.2 * regular as f64, "{regular} {bold}");
 }
 
+/// A raster image's outline is its rectangle's exact coverage on all four sides: a pixel its
+/// right or bottom edge covers in part (the pixel centre outside the picture) takes the edge
+/// pixel's colour times that coverage, as on the left and top (resvg pads the picture).
+#[test]
+fn image_edges_are_antialiased_on_every_side() {
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+        <image x="2.5" y="2.25" width="10" height="10" href="image.jpg"/></svg>"##;
+    let opts = SvgOptions {
+        base_dir: Some(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/data/resvg-suite/resources"),
+        ),
+        ..SvgOptions::default()
+    };
+    let (c, w) = render_svg(svg.as_bytes(), &opts).unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    for (x, y, a) in [
+        (2, 6, 128),
+        (12, 6, 128),
+        (6, 2, 191),
+        (6, 12, 64),
+        (6, 6, 255),
+    ] {
+        assert_eq!(px(&c, x, y).a, a, "({x},{y})");
+    }
+    assert_eq!(px(&c, 12, 12).a, 32);
+    assert_eq!(px(&c, 13, 6).a, 0);
+}
+
 /// A radial gradient's focal radius `fr` (SVG 2): with the focal point at the centre, the
 /// gradient runs from the circle of radius `fr` (offset 0) to `r`, so `t = (d − fr)/(r − fr)`
 /// at distance `d`, padded inside the focal circle.

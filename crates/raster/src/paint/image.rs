@@ -5,9 +5,12 @@
 //! `(i, j)` covers `[i, i+1] × [j, j+1]`. Nearest sampling takes the pixel that contains
 //! the point; bilinear sampling weighs the four pixels whose centres surround it, on the
 //! premultiplied values (so transparent pixels do not darken edges). Outside the picture,
-//! [`Tiling::Clamp`] paints nothing beyond its edges (taps beyond an edge repeat the edge
-//! pixel, so the border is not faded) and [`Tiling::Repeat`] wraps around, as a pattern
-//! tile does. The result is multiplied by an 8-bit opacity.
+//! [`Tiling::Clamp`] repeats the nearest edge pixel (tiny-skia's `SpreadMode::Pad`, which
+//! resvg draws images with) and [`Tiling::Repeat`] wraps around, as a pattern tile does.
+//! Clamping leaves the picture's outline to the shape that is filled: a device pixel that
+//! the picture's edge covers only in part (its centre outside the picture) takes the edge
+//! colour times that coverage, instead of being cut a second time by the shader. The
+//! result is multiplied by an 8-bit opacity.
 
 use crate::path::Affine;
 use crate::Canvas;
@@ -42,7 +45,7 @@ fn mitchell(d: f32) -> f32 {
 /// What lies outside the picture.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Tiling {
-    /// Nothing: points outside the picture are transparent.
+    /// Points outside the picture take its nearest edge pixel: the filled shape bounds it.
     #[default]
     Clamp,
     /// The picture repeats in both directions (a pattern tile).
@@ -95,12 +98,15 @@ impl<'a> ImageShader<'a> {
     #[inline]
     fn sample(&self, u: f64, v: f64) -> [u8; 4] {
         let (w, h) = (self.image.width() as f64, self.image.height() as f64);
-        if self.tiling == Tiling::Clamp && !(u >= 0.0 && v >= 0.0 && u < w && v < h) {
-            return [0; 4];
-        }
         if !(u.is_finite() && v.is_finite()) {
             return [0; 4];
         }
+        // Every tap (bicubic reaches two pixels) of a point further out lands on the same
+        // clamped texels: bring far points in, so the texel indices stay small.
+        let (u, v) = match self.tiling {
+            Tiling::Clamp => (u.clamp(-4.0, w + 4.0), v.clamp(-4.0, h + 4.0)),
+            Tiling::Repeat => (u, v),
+        };
         let px = match self.filter {
             Filter::Nearest => {
                 let t = self.texel(u.floor() as i64, v.floor() as i64);
@@ -188,7 +194,7 @@ mod tests {
 
     /// At scale 1 with the picture's pixel (0,0) on device pixel (5,7) (its square
     /// `[0,1]²` on `[4.5,5.5] × [6.5,7.5]`), both filters reproduce the picture exactly
-    /// (bilinear taps land on pixel centres) and clamp to transparency outside.
+    /// (bilinear taps land on pixel centres) and take the nearest edge pixel outside.
     #[test]
     fn identity_placement_reproduces_the_picture() {
         let pic = picture();
@@ -201,7 +207,8 @@ mod tests {
                 sh.shade(y, 3, &mut row);
                 for (i, px) in row.iter().enumerate() {
                     let (x, yy) = (3 + i as i32 - 5, y - 7);
-                    let want = pic.pixel_premultiplied(Point::new(x, yy)).unwrap_or([0; 4]);
+                    let edge = Point::new(x.clamp(0, 2), yy.clamp(0, 1));
+                    let want = pic.pixel_premultiplied(edge).unwrap();
                     assert_eq!(*px, want, "{filter:?} ({x},{yy})");
                 }
             }

@@ -13,7 +13,9 @@
 //!   sized `round(w·sx) × round(h·sy)`, and then used as a repeating image shader placed
 //!   by `device · path transform · patternTransform · translate(x, y) · scale(1/sx, 1/sy)`,
 //!   as resvg does, and sampled bilinearly (resvg samples bicubically; with tiles
-//!   rendered at the device scale, bilinear matches its references more often). Tiles are bounded to [`MAX_TILE_SIDE`] pixels a side (a larger one is
+//!   rendered at the device scale, bilinear matches its references more often), or
+//!   nearest-neighbour where that placement is a pure translation, as tiny-skia does
+//!   (see [`sampling`]). Tiles are bounded to [`MAX_TILE_SIDE`] pixels a side (a larger one is
 //!   rendered at a lower resolution) and patterns nest at most [`MAX_PATTERN_DEPTH`] deep.
 
 use scanray_raster::{Affine, Canvas, Filter, Gradient, ImageShader, Paint, Rgba8, Spread};
@@ -32,6 +34,7 @@ pub(crate) enum Resolved {
     Pattern {
         tile: Canvas,
         to_device: Affine,
+        filter: Filter,
         opacity: u8,
     },
 }
@@ -46,11 +49,36 @@ impl Resolved {
             Resolved::Pattern {
                 tile,
                 to_device,
+                filter,
                 opacity,
-            } => ImageShader::new(tile, to_device, Filter::Bilinear, Tiling::Repeat, *opacity)
+            } => ImageShader::new(tile, to_device, *filter, Tiling::Repeat, *opacity)
                 .map(Paint::Image),
         }
     }
+}
+
+/// The filter for a picture (a pattern tile or an `<image>`) that `place` puts on the
+/// device: nearest-neighbour when `place` is a pure translation, fractional or not, and
+/// `wanted` otherwise. tiny-skia, and so resvg, samples such pictures that way whatever
+/// the requested quality, so a tile offset by half a pixel keeps its hard edges instead
+/// of being blurred across two pixels. `straight` says that no transform that went into
+/// `place` rotates or skews: rotations that undo each other can leave an exact
+/// translation in f64 where tiny-skia's f32 product is not one, and resvg then samples
+/// with the requested filter.
+pub(crate) fn sampling(place: &Affine, straight: bool, wanted: Filter) -> Filter {
+    const EPS: f64 = 1e-9;
+    let [a, b, c, d, _, _] = place.0;
+    let translation = (a - 1.0).abs() < EPS && (d - 1.0).abs() < EPS && b == 0.0 && c == 0.0;
+    if straight && translation {
+        Filter::Nearest
+    } else {
+        wanted
+    }
+}
+
+/// Whether `t` neither rotates nor skews.
+pub(crate) fn is_straight(t: &Affine) -> bool {
+    t.0[1] == 0.0 && t.0[2] == 0.0
 }
 
 pub(crate) fn affine(t: usvg::Transform) -> Affine {

@@ -354,6 +354,7 @@ fn image(
         w / picture.width() as f64,
         h / picture.height() as f64,
     ));
+    let filter = crate::paint::sampling(&place, true, filter);
     let Some(shader) = ImageShader::new(&picture, &place, filter, Tiling::Clamp, 255) else {
         return Ok(());
     };
@@ -428,8 +429,11 @@ fn paint_of(
             ctx.pattern_depth -= 1;
             ctx.dirty = outer;
             r?;
+            let straight =
+                crate::paint::is_straight(ts) && crate::paint::is_straight(&affine(p.transform()));
             Ok(Some(Resolved::Pattern {
                 tile,
+                filter: crate::paint::sampling(&place, straight, Filter::Bilinear),
                 to_device: place,
                 opacity: (opacity * 255.0).round().clamp(0.0, 255.0) as u8,
             }))

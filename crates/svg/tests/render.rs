@@ -661,3 +661,21 @@ fn radial_gradients_start_at_the_focal_radius() {
         assert!((got - want).abs() <= 2.0, "x {x}: {got} vs {want}");
     }
 }
+
+/// A pattern tile that lands on the device by a pure translation, here by half a pixel
+/// (`x = 0.5`), is sampled nearest-neighbour as tiny-skia does: its columns stay solid
+/// instead of being blurred into two half-tone columns.
+#[test]
+fn translated_pattern_tiles_keep_hard_edges() {
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="4">
+        <pattern id="p" patternUnits="userSpaceOnUse" x="0.5" width="4" height="4">
+          <rect width="2" height="4" fill="#000000"/>
+        </pattern>
+        <rect width="20" height="4" fill="url(#p)"/></svg>"##,
+    );
+    for x in 2..18 {
+        let a = px(&c, x, 1).a;
+        assert!(a == 0 || a == 255, "x {x}: {a}");
+    }
+}

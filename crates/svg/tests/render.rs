@@ -679,3 +679,20 @@ fn translated_pattern_tiles_keep_hard_edges() {
         assert!(a == 0 || a == 255, "x {x}: {a}");
     }
 }
+
+/// A gzip-compressed SVG (`.svgz`) is drawn as a nested SVG image.
+#[test]
+fn svgz_images_are_drawn() {
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+        <image width="20" height="20" href="image.svgz"/></svg>"##;
+    let opts = SvgOptions {
+        base_dir: Some(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/data/resvg-suite/resources"),
+        ),
+        ..SvgOptions::default()
+    };
+    let (c, w) = render_svg(svg.as_bytes(), &opts).unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    assert_eq!(px(&c, 10, 10).a, 255);
+}

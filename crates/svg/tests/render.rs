@@ -568,3 +568,131 @@ fn clip_paths_and_masks_cut_the_content() {
         assert!((px(&c, x, 2).a as i32 - 128).abs() <= 1, "alpha {x}");
     }
 }
+
+/// A nested `<svg>` is one group: its `transform` and `opacity` apply once (usvg before 0.48
+/// wrapped it in a second group carrying both again).
+#[test]
+fn nested_svg_applies_its_transform_and_opacity_once() {
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+        <svg width="5" height="5" overflow="visible" opacity="0.5" transform="translate(5 5)">
+          <rect width="5" height="5" fill="#000000"/>
+        </svg></svg>"##,
+    );
+    assert_eq!(px(&c, 7, 7).a, 128);
+    assert_eq!(px(&c, 12, 12).a, 0);
+}
+
+/// `font-variation-settings` reaches the variable font's outlines: a heavier `wght` draws
+/// more ink than the default instance.
+#[test]
+fn font_variation_settings_select_the_instance() {
+    let mut fonts = scanray_svg::Fonts::new();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/resvg-suite/fonts");
+    fonts.load_dir(&dir).unwrap();
+    let ink = |settings: &str| -> u64 {
+        let svg = format!(
+            r##"<svg xmlns="http://www.w3.org/2000/svg" width="200" height="60">
+            <text x="10" y="45" font-family="Roboto Flex" font-size="40"
+                  style="font-variation-settings: {settings}">Bold</text></svg>"##
+        );
+        let opts = SvgOptions {
+            fonts: fonts.clone(),
+            ..SvgOptions::default()
+        };
+        let (c, w) = render_svg(svg.as_bytes(), &opts).unwrap();
+        assert!(w.is_empty(), "{w:?}");
+        (0..c.height() as i32)
+            .flat_map(|y| (0..c.width() as i32).map(move |x| (x, y)))
+            .map(|(x, y)| u64::from(px(&c, x, y).a))
+            .sum()
+    };
+    let (regular, bold) = (ink("normal"), ink("'wght' 700"));
+    assert!(regular > 0);
+    assert!(bold as f64 > 1.2 * regular as f64, "{regular} {bold}");
+}
+
+/// A raster image's outline is its rectangle's exact coverage on all four sides: a pixel its
+/// right or bottom edge covers in part (the pixel centre outside the picture) takes the edge
+/// pixel's colour times that coverage, as on the left and top (resvg pads the picture).
+#[test]
+fn image_edges_are_antialiased_on_every_side() {
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+        <image x="2.5" y="2.25" width="10" height="10" href="image.jpg"/></svg>"##;
+    let opts = SvgOptions {
+        base_dir: Some(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/data/resvg-suite/resources"),
+        ),
+        ..SvgOptions::default()
+    };
+    let (c, w) = render_svg(svg.as_bytes(), &opts).unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    for (x, y, a) in [
+        (2, 6, 128),
+        (12, 6, 128),
+        (6, 2, 191),
+        (6, 12, 64),
+        (6, 6, 255),
+    ] {
+        assert_eq!(px(&c, x, y).a, a, "({x},{y})");
+    }
+    assert_eq!(px(&c, 12, 12).a, 32);
+    assert_eq!(px(&c, 13, 6).a, 0);
+}
+
+/// A radial gradient's focal radius `fr` (SVG 2): with the focal point at the centre, the
+/// gradient runs from the circle of radius `fr` (offset 0) to `r`, so `t = (d − fr)/(r − fr)`
+/// at distance `d`, padded inside the focal circle.
+#[test]
+fn radial_gradients_start_at_the_focal_radius() {
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">
+        <radialGradient id="g" gradientUnits="userSpaceOnUse" cx="20" cy="20" r="20" fr="10">
+          <stop offset="0" stop-color="#000000"/><stop offset="1" stop-color="#ffffff"/>
+        </radialGradient>
+        <rect width="40" height="40" fill="url(#g)"/></svg>"##,
+    );
+    for x in [20, 24, 28, 31, 34, 37] {
+        // Pixel (x, 19)'s centre is at (x + ½, 19.5) in SVG units.
+        let d = (x as f64 + 0.5 - 20.0).hypot(0.5);
+        let want = 255.0 * ((d - 10.0) / 10.0).clamp(0.0, 1.0);
+        let got = px(&c, x, 19).r as f64;
+        assert!((got - want).abs() <= 2.0, "x {x}: {got} vs {want}");
+    }
+}
+
+/// A pattern tile that lands on the device by a pure translation, here by half a pixel
+/// (`x = 0.5`), is sampled nearest-neighbour as tiny-skia does: its columns stay solid
+/// instead of being blurred into two half-tone columns.
+#[test]
+fn translated_pattern_tiles_keep_hard_edges() {
+    let c = render(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="4">
+        <pattern id="p" patternUnits="userSpaceOnUse" x="0.5" width="4" height="4">
+          <rect width="2" height="4" fill="#000000"/>
+        </pattern>
+        <rect width="20" height="4" fill="url(#p)"/></svg>"##,
+    );
+    for x in 2..18 {
+        let a = px(&c, x, 1).a;
+        assert!(a == 0 || a == 255, "x {x}: {a}");
+    }
+}
+
+/// A gzip-compressed SVG (`.svgz`) is drawn as a nested SVG image.
+#[test]
+fn svgz_images_are_drawn() {
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+        <image width="20" height="20" href="image.svgz"/></svg>"##;
+    let opts = SvgOptions {
+        base_dir: Some(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/data/resvg-suite/resources"),
+        ),
+        ..SvgOptions::default()
+    };
+    let (c, w) = render_svg(svg.as_bytes(), &opts).unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    assert_eq!(px(&c, 10, 10).a, 255);
+}

@@ -58,6 +58,13 @@
 //! clamps the outer parts onto them, which preserves the area to the right of the segment
 //! inside the clip exactly.
 //!
+//! # The row path
+//! Where the bound on Σ_b A_b is large, the sweep first tries [`super::row_cover`]: pixel
+//! rows whose cells are certified full or empty from a winding count, with this band sweep
+//! run only on the runs of cells where the rule's inside can end. It computes all rows
+//! before handing any out, and gives up for this sweep (or the limit's error) once its
+//! counted work passes the limit or projects past half this sweep's bound.
+//!
 //! # Guarantee
 //! Vertices are snapped to the 1/256 grid exactly as for [`super::polygon_spans`]; the
 //! returned value for a pixel is the area of the pixel square inside the snapped polygon
@@ -69,6 +76,7 @@
 
 use super::edge_table::{snap, MAX_SNAPPED, SUBPIXEL};
 use super::row_acc::RowAcc;
+use super::row_cover::RowCover;
 use super::sort::{adaptive_sort_by, insertion_sort_by};
 use super::FillRule;
 use crate::{geom::MAX_PIXELS, RasterError, Rect};
@@ -78,30 +86,52 @@ use crate::{geom::MAX_PIXELS, RasterError, Rect};
 /// sweep takes on the order of a second.
 pub const MAX_SWEEP_WORK: u64 = 1 << 26;
 
+/// Polygons whose band-sweep bound ([`CoverageRasterizer::band_work_bound`]) is over this
+/// try the row path first ([`super::row_cover`]).
+const ROW_PATH_MIN_WORK: u64 = 1 << 21;
+
 /// An edge in clip-local pixel-edge coordinates (the clip's top-left pixel square is
 /// `[0,1]²`, `y0 < y1`) with its sweep state: its x at the current band's top and bottom,
 /// and its pending piece, the part from `py` (where x is `px`) down to the sweep line not
 /// yet accumulated, with boundary weight `pw` (+1, −1, or 0: nothing pending).
 #[derive(Debug, Clone, Copy)]
-struct FloatEdge {
-    x0: f64,
-    y0: f64,
-    x1: f64,
-    y1: f64,
+pub(super) struct FloatEdge {
+    pub(super) x0: f64,
+    pub(super) y0: f64,
+    pub(super) x1: f64,
+    pub(super) y1: f64,
     /// `(x1 − x0) / (y1 − y0)`, formed once per edge.
-    dxdy: f64,
+    pub(super) dxdy: f64,
     xa: f64,
     xb: f64,
     py: f64,
     px: f64,
-    winding: i32,
+    pub(super) winding: i32,
     pw: i32,
 }
 
 impl FloatEdge {
+    /// An edge from `(x0, y0)` down to `(x1, y1)` (`y0 < y1`) with winding `winding`.
+    #[inline]
+    pub(super) fn new(x0: f64, y0: f64, x1: f64, y1: f64, winding: i32) -> Self {
+        FloatEdge {
+            x0,
+            y0,
+            x1,
+            y1,
+            dxdy: (x1 - x0) / (y1 - y0),
+            xa: 0.0,
+            xb: 0.0,
+            py: 0.0,
+            px: 0.0,
+            winding,
+            pw: 0,
+        }
+    }
+
     /// x at `y` (clamped to the edge's ends; exact at them).
     #[inline]
-    fn x_at(&self, y: f64) -> f64 {
+    pub(super) fn x_at(&self, y: f64) -> f64 {
         if y <= self.y0 {
             self.x0
         } else if y >= self.y1 {
@@ -150,6 +180,16 @@ impl FloatEdge {
     }
 }
 
+/// A horizontal edge at clip-local height `y` (not a row boundary) over `lo < x < hi`;
+/// crossing it downwards changes the winding by `d`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Flat {
+    pub(super) y: f64,
+    pub(super) lo: f64,
+    pub(super) hi: f64,
+    pub(super) d: i32,
+}
+
 /// A crossing inside a band: at parameter `t` (of the band's height), between the edges at
 /// top-order positions `a` (left at the top) and `b`.
 #[derive(Debug, Clone, Copy)]
@@ -194,14 +234,52 @@ pub enum CoverageRun<'a> {
     },
 }
 
+/// A finished row handed to the streaming forms: the band sweep's accumulation row (clip
+/// row `j`, `w` pixels), or a row of coverages of the row path (clip row `j`, from column
+/// `lo`; every other pixel of the row is 0).
+pub(super) enum RowOut<'a> {
+    Acc(&'a mut RowAcc, i64, usize),
+    Dense(i64, usize, &'a [f32]),
+}
+
+/// Streams a row of coverages (pixels `x..` of row `y`) as runs: stretches of coverage 1
+/// as [`CoverageRun::Span`], stretches of other non-zero values as [`CoverageRun::Cells`],
+/// zeros skipped.
+fn emit_runs(y: i32, x: i32, cov: &[f32], f: &mut impl FnMut(CoverageRun<'_>)) {
+    let class = |v: f32| (v > 0.0) as u8 + (v >= 1.0) as u8;
+    let mut i = 0;
+    while i < cov.len() {
+        let k = class(cov[i]);
+        let mut e = i + 1;
+        while e < cov.len() && class(cov[e]) == k {
+            e += 1;
+        }
+        match k {
+            2 => f(CoverageRun::Span {
+                y,
+                x0: x + i as i32,
+                x1: x + e as i32,
+                cov: 1.0,
+            }),
+            1 => f(CoverageRun::Cells {
+                y,
+                x: x + i as i32,
+                cov: &cov[i..e],
+            }),
+            _ => {}
+        }
+        i = e;
+    }
+}
+
 /// A reusable exact-area rasterizer: holds the edges, the active list, the crossing scratch and
 /// the accumulation row, so that repeated calls allocate nothing once warm.
 #[derive(Debug, Default, Clone)]
 pub struct CoverageRasterizer {
     /// Every edge that can bound area inside the clip.
-    edges: Vec<FloatEdge>,
+    pub(super) edges: Vec<FloatEdge>,
     /// Indices into `edges` by increasing top y.
-    by_top: Vec<u32>,
+    pub(super) by_top: Vec<u32>,
     /// The active edges, ordered left to right in the current band.
     active: Vec<FloatEdge>,
     /// The crossings of the current band.
@@ -215,10 +293,19 @@ pub struct CoverageRasterizer {
     hits: Vec<Hit>,
     /// The active list's other buffer (for the reorder to the bottom order).
     spare: Vec<FloatEdge>,
-    /// The distinct event ys of [`CoverageRasterizer::check_work`].
+    /// The distinct event ys of [`CoverageRasterizer::band_work_bound`].
     ys: Vec<f64>,
+    /// The horizontal edges strictly inside the clip's rows (for the row path).
+    pub(super) flats: Vec<Flat>,
+    /// The row path's buffers ([`super::row_cover`]).
+    pub(super) rows: RowCover,
+    /// The rasterizer of the row path's local sweeps.
+    pub(super) inner: Option<Box<CoverageRasterizer>>,
+    /// The sweep to use: `None` chooses, `Some(true)` the row path, `Some(false)` the band
+    /// sweep (see [`CoverageRasterizer::force_path`]).
+    path: Option<bool>,
     /// Work units of the sweeps so far (see [`CoverageRasterizer::work_units`]).
-    work: u64,
+    pub(super) work: u64,
     cells: RowAcc,
 }
 
@@ -226,6 +313,14 @@ impl CoverageRasterizer {
     /// A new rasterizer with empty buffers.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Fixes the sweep for tests: `Some(true)` the row path (certified rows, local band
+    /// sweeps), `Some(false)` the band sweep over the whole polygon, `None` (the default)
+    /// chooses by cost. Both give the exact coverage; not a stable interface.
+    #[doc(hidden)]
+    pub fn force_path(&mut self, rows: Option<bool>) {
+        self.path = rows;
     }
 
     /// The sweeps' work units since this rasterizer was made: per band, one per active edge
@@ -237,15 +332,27 @@ impl CoverageRasterizer {
         self.work
     }
 
-    /// Fails, before any output, when the sweep's bands × active edges (the work outside the
-    /// crossings, module docs) could exceed [`MAX_SWEEP_WORK`]. The count is an upper
-    /// bound: every edge spans at most one band more than the distinct event ys and row
-    /// boundaries strictly inside its clipped y-range. It is only formed when `n·(2n + rows)`, a bound on it,
-    /// exceeds the limit.
-    fn check_work(&mut self, hf: f64) -> Result<(), RasterError> {
+    /// The error of a band sweep whose bound on its edge-band steps,
+    /// [`CoverageRasterizer::band_work_bound`], is `work`, over [`MAX_SWEEP_WORK`].
+    pub(super) fn band_limit_error(&self, work: u64) -> RasterError {
+        let n = self.edges.len();
+        RasterError::WorkLimit(format!(
+            "exact coverage of {n} edges needs up to {work} edge-band steps, over the limit of \
+             {MAX_SWEEP_WORK} (many long edges with their vertices at many heights, such \
+             as a wide stroke with dashes much shorter than its width: supersample it)"
+        ))
+    }
+
+    /// An upper bound on the band sweep's bands × active edges (the work outside the
+    /// crossings, module docs): `n·(2n + rows + 1)` when that is at most `quick`, else the
+    /// count over the distinct event ys, formed in O(n log n): every edge spans at most one
+    /// band more than the distinct event ys and row boundaries strictly inside its clipped
+    /// y-range.
+    pub(super) fn band_work_bound(&mut self, hf: f64, quick: u64) -> u64 {
         let n = self.edges.len() as u64;
-        if n.saturating_mul(2 * n + hf as u64 + 1) <= MAX_SWEEP_WORK {
-            return Ok(());
+        let q = n.saturating_mul(2 * n + hf as u64 + 1);
+        if q <= quick {
+            return q;
         }
         // The non-integer event ys inside the clip's rows, sorted and distinct (the
         // integer ones are row boundaries, counted apart).
@@ -268,14 +375,7 @@ impl CoverageRasterizer {
             let rows = (hi.ceil() - lo.floor() - 1.0).max(0.0) as u64;
             work += inner as u64 + rows + 1;
         }
-        if work > MAX_SWEEP_WORK {
-            return Err(RasterError::WorkLimit(format!(
-                "exact coverage of {n} edges needs up to {work} edge-band steps, over the limit of \
-                 {MAX_SWEEP_WORK} (many long edges with their vertices at many heights, such \
-                 as a wide stroke with dashes much shorter than its width: supersample it)"
-            )));
-        }
-        Ok(())
+        work
     }
 
     /// Streams the coverage of the polygon over `clip` as runs, row by row in increasing
@@ -296,8 +396,9 @@ impl CoverageRasterizer {
         mut f: impl FnMut(CoverageRun<'_>),
     ) -> Result<(), RasterError> {
         let (x0, y0) = (clip.x0, clip.y0);
-        self.sweep(contours, rule, clip, |cells, j, w| {
-            cells.finish_runs(y0 + j as i32, x0, w, &mut f)
+        self.sweep(contours, rule, clip, |out| match out {
+            RowOut::Acc(cells, j, w) => cells.finish_runs(y0 + j as i32, x0, w, &mut f),
+            RowOut::Dense(j, lo, cov) => emit_runs(y0 + j as i32, x0 + lo as i32, cov, &mut f),
         })
     }
 
@@ -313,8 +414,9 @@ impl CoverageRasterizer {
         mut f: impl FnMut(i32, i32, &[f32]),
     ) -> Result<(), RasterError> {
         let (x0, y0) = (clip.x0, clip.y0);
-        self.sweep(contours, rule, clip, |cells, j, w| {
-            cells.finish_dense(y0 + j as i32, x0, w, &mut f)
+        self.sweep(contours, rule, clip, |out| match out {
+            RowOut::Acc(cells, j, w) => cells.finish_dense(y0 + j as i32, x0, w, &mut f),
+            RowOut::Dense(j, lo, cov) => f(y0 + j as i32, x0 + lo as i32, cov),
         })
     }
 
@@ -327,7 +429,7 @@ impl CoverageRasterizer {
         contours: &[Vec<[f64; 2]>],
         rule: FillRule,
         clip: Rect,
-        mut finish: impl FnMut(&mut RowAcc, i64, usize),
+        mut finish: impl FnMut(RowOut<'_>),
     ) -> Result<(), RasterError> {
         let w = clip.width();
         let hf = clip.height() as f64;
@@ -337,6 +439,7 @@ impl CoverageRasterizer {
         let s = 1.0 / SUBPIXEL as f64;
         let wf = w as f64;
         self.edges.clear();
+        self.flats.clear();
         // Snap every vertex (checking all of them before any output) and collect the
         // non-horizontal edges of the contours of 3 or more vertices, each closed from its
         // last vertex back to its first, as `edge_table::for_each_edge` walks them.
@@ -365,7 +468,21 @@ impl CoverageRasterizer {
             };
             for p in c {
                 let q = sp(p)?;
-                if q.1 != prev.1 {
+                if q.1 == prev.1 {
+                    // Horizontal: no winding across a row, but a boundary inside one
+                    // (the row path's certificate, `row_cover`).
+                    let y = q.1 as f64 * s - oy;
+                    let (lo, hi) = if prev.0 <= q.0 {
+                        (prev.0, q.0)
+                    } else {
+                        (q.0, prev.0)
+                    };
+                    if y > 0.0 && y < hf && y.fract() != 0.0 && hi >= 0.0 && lo < wf && lo < hi {
+                        // Crossed downwards, a rightward edge takes 1 from the winding.
+                        let d = if q.0 > prev.0 { -1 } else { 1 };
+                        self.flats.push(Flat { y, lo, hi, d });
+                    }
+                } else {
                     let (top, bot, winding) = if q.1 > prev.1 {
                         (prev, q, 1)
                     } else {
@@ -376,19 +493,7 @@ impl CoverageRasterizer {
                     // Edges above or below the clip's rows cover none of them; edges
                     // wholly right of the clip only bound area right of it.
                     if !(y1 <= 0.0 || y0 >= hf || (x0 >= wf && x1 >= wf)) {
-                        self.edges.push(FloatEdge {
-                            x0,
-                            y0,
-                            x1,
-                            y1,
-                            dxdy: (x1 - x0) / (y1 - y0),
-                            xa: 0.0,
-                            xb: 0.0,
-                            py: 0.0,
-                            px: 0.0,
-                            winding,
-                            pw: 0,
-                        });
+                        self.edges.push(FloatEdge::new(x0, y0, x1, y1, winding));
                     }
                 }
                 prev = q;
@@ -412,7 +517,38 @@ impl CoverageRasterizer {
         if self.edges.is_empty() {
             return Ok(());
         }
-        self.check_work(hf)?;
+        let bound = self.band_work_bound(hf, ROW_PATH_MIN_WORK);
+        if self.path != Some(false) && (self.path == Some(true) || bound > ROW_PATH_MIN_WORK) {
+            // The row path, abandoned (before any output) once it projects to cost more
+            // than the band sweep's bound, or more than the limit when that is over it.
+            let give_up = if self.path == Some(true) {
+                u64::MAX
+            } else if bound <= MAX_SWEEP_WORK {
+                bound / 2
+            } else {
+                MAX_SWEEP_WORK
+            };
+            if self.sweep_rows(rule, w, hf as usize, give_up, &mut finish)? {
+                return Ok(());
+            }
+        }
+        if bound > MAX_SWEEP_WORK {
+            return Err(self.band_limit_error(bound));
+        }
+        self.sweep_edges(rule, w, hf, |cells, j, w| finish(RowOut::Acc(cells, j, w)))
+    }
+
+    /// The band sweep over the collected `edges` (non-empty, clip-local, `w` pixels wide and
+    /// `hf` rows high), accumulating each row `j` that boundaries cross and then calling
+    /// `finish(cells, j, w)`, which must return every cell to 0.
+    pub(super) fn sweep_edges(
+        &mut self,
+        rule: FillRule,
+        w: usize,
+        hf: f64,
+        mut finish: impl FnMut(&mut RowAcc, i64, usize),
+    ) -> Result<(), RasterError> {
+        let wf = w as f64;
         // Admission order: by top y, sorted as indices (the edges are large to move).
         self.by_top.clear();
         self.by_top.extend(0..self.edges.len() as u32);
@@ -740,7 +876,7 @@ impl CoverageRasterizer {
 
 /// The winding sum's inside test as a mask: non-zero tests every bit, even-odd bit 0.
 #[inline(always)]
-fn rule_mask(rule: FillRule) -> i64 {
+pub(super) fn rule_mask(rule: FillRule) -> i64 {
     let mask: i64 = match rule {
         FillRule::NonZero => !0,
         FillRule::EvenOdd => 1,
@@ -751,7 +887,7 @@ fn rule_mask(rule: FillRule) -> i64 {
 
 /// Whether winding sum `wind` is inside under the rule of `mask` ([`rule_mask`]).
 #[inline(always)]
-fn inside(wind: i64, mask: i64) -> bool {
+pub(super) fn inside(wind: i64, mask: i64) -> bool {
     wind & mask != 0
 }
 
@@ -772,7 +908,7 @@ fn snap_fast(v: f64) -> Result<i64, RasterError> {
 
 /// `floor(v)` for `|v| < 2^62` without a libm call (the conversion truncates toward 0).
 #[inline(always)]
-fn floor_i64(v: f64) -> i64 {
+pub(super) fn floor_i64(v: f64) -> i64 {
     let t = v as i64;
     t - ((t as f64) > v) as i64
 }

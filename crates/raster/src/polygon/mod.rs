@@ -34,6 +34,7 @@ mod coverage;
 mod edge_table;
 mod fill_rule;
 mod row_acc;
+mod row_cover;
 mod scanline;
 mod sort;
 

@@ -6,6 +6,11 @@
 //! gets every coordinate plus ½). Run:
 //! `cargo bench -p scanray-raster --bench fill -- --warm-up-time 1 --measurement-time 3`
 //!
+//! The `scribble` group fills self-crossing random polygons over the whole 512² canvas
+//! (1 000 and 10 000 points, both rules, and 3 000 overlapping rotated squares) with
+//! `Exact`, `Supersample(4)` and `None` side by side: the cost of exact area against
+//! supersampling on the inputs where crossings abound.
+//!
 //! The `convenience_*` groups put the public free functions beside the painter on the same
 //! polygon and buffer: `painter` (a `PolygonPainter` fill), `*_into` (the buffer-reusing
 //! form, then the caller's store or blend of its spans or mask into the same RGBA8
@@ -337,5 +342,67 @@ fn convenience(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, fills, convenience);
+fn scribbles(c: &mut Criterion) {
+    let mut rng = Pcg64::seed_from_u64(16);
+    let squares: Vec<Vec<[f64; 2]>> = (0..3000)
+        .map(|_| {
+            let (cx, cy) = (rng.gen_range(0.0..512.0), rng.gen_range(0.0..512.0));
+            let s = rng.gen_range(20.0..120.0);
+            let a: f64 = rng.gen_range(0.0..6.3);
+            (0..4)
+                .map(|k| {
+                    let t = a + k as f64 * std::f64::consts::FRAC_PI_2;
+                    [cx + s * t.cos(), cy + s * t.sin()]
+                })
+                .collect()
+        })
+        .collect();
+    let cases: Vec<(&str, Vec<Vec<[f64; 2]>>, FillRule)> = vec![
+        (
+            "scribble1000_nz",
+            vec![random_poly(&mut rng, 1000, 512.0)],
+            FillRule::NonZero,
+        ),
+        (
+            "scribble10000_nz",
+            vec![random_poly(&mut rng, 10_000, 512.0)],
+            FillRule::NonZero,
+        ),
+        (
+            "scribble10000_eo",
+            vec![random_poly(&mut rng, 10_000, 512.0)],
+            FillRule::EvenOdd,
+        ),
+        ("squares3000_nz", squares, FillRule::NonZero),
+    ];
+    let mut g = c.benchmark_group("scribble");
+    g.sample_size(10);
+    for (name, contours, rule) in &cases {
+        let mut canvas = Canvas::new(W, W).unwrap();
+        let mut painter = PolygonPainter::new();
+        for (mode, label) in [
+            (Antialias::Exact, "exact"),
+            (Antialias::Supersample(4), "ssaa4"),
+            (Antialias::None, "none"),
+        ] {
+            g.bench_function(BenchmarkId::new(label, name), |b| {
+                b.iter(|| {
+                    painter
+                        .fill(
+                            &mut canvas,
+                            black_box(contours),
+                            *rule,
+                            COLOR,
+                            mode,
+                            BlendSpace::Srgb,
+                        )
+                        .unwrap()
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, fills, convenience, scribbles);
 criterion_main!(benches);

@@ -303,6 +303,11 @@ pub struct ActiveEdgeList<L: Lane = i64> {
     nb: usize,
     bidx_valid: bool,
     all_bounds: bool,
+    /// Scanlines left on which [`ActiveEdgeList::sort`] goes straight to the full sort
+    /// (set when a scanline needed it: its neighbours usually have as many crossings).
+    heavy: u8,
+    /// Scratch of the full sort.
+    scratch: Vec<(Lanes<L>, EdgeMeta)>,
 }
 
 impl<L: Lane> Default for ActiveEdgeList<L> {
@@ -318,6 +323,8 @@ impl<L: Lane> Default for ActiveEdgeList<L> {
             nb: 0,
             bidx_valid: false,
             all_bounds: false,
+            heavy: 0,
+            scratch: Vec::new(),
         }
     }
 }
@@ -331,6 +338,7 @@ impl<L: Lane> ActiveEdgeList<L> {
         self.incoming.clear();
         self.next_retire = i64::MAX;
         self.bidx_valid = false;
+        self.heavy = 0;
     }
 
     /// Sizes the groups for `n` edges (which must equal the new `meta.len()`) and writes
@@ -487,9 +495,15 @@ impl<L: Lane> ActiveEdgeList<L> {
     /// A scanline with many crossings (a scribble, a long self-overlapping stroke) would
     /// make the insertion sort quadratic in the list's length, so after
     /// `4·n + 64` moved places it finishes with a stable `O(n log n)` sort instead. Both are
-    /// stable sorts of the same sequence, so the order, and every span, is the same.
+    /// stable sorts of the same sequence, so the order, and every span, is the same. The
+    /// next 8 scanlines after one that needed it take the full sort at once.
     #[inline(never)]
     pub fn sort(&mut self) {
+        if self.heavy > 0 {
+            self.heavy -= 1;
+            self.full_sort();
+            return;
+        }
         let n = self.meta.len();
         let mut sl = self.slots();
         let mut mixed = false;
@@ -521,20 +535,33 @@ impl<L: Lane> ActiveEdgeList<L> {
             sl.meta[j] = cm;
             budget = budget.saturating_sub(i - j);
             if budget == 0 {
-                let mut all: Vec<(Lanes<L>, EdgeMeta)> =
-                    (0..n).map(|k| (sl.lanes(k), sl.meta[k])).collect();
-                all.sort_by_key(|e| e.0 .0);
-                for (k, (l, m)) in all.into_iter().enumerate() {
-                    sl.set_lanes(k, l);
-                    sl.meta[k] = m;
-                }
-                mixed = true;
-                break;
+                self.heavy = 8;
+                self.full_sort();
+                return;
             }
         }
         if mixed {
             self.bidx_valid = false;
         }
+    }
+
+    /// The stable `O(n log n)` sort by `q` of [`ActiveEdgeList::sort`].
+    fn full_sort(&mut self) {
+        let n = self.meta.len();
+        let mut all = std::mem::take(&mut self.scratch);
+        all.clear();
+        {
+            let sl = self.slots();
+            all.extend((0..n).map(|k| (sl.lanes(k), sl.meta[k])));
+        }
+        all.sort_by_key(|e| e.0 .0);
+        let mut sl = self.slots();
+        for (k, &(l, m)) in all.iter().enumerate() {
+            sl.set_lanes(k, l);
+            sl.meta[k] = m;
+        }
+        self.scratch = all;
+        self.bidx_valid = false;
     }
 
     /// Steps every edge to the next scanline and restores the order by `q` when a step

@@ -342,6 +342,9 @@ fn convenience(c: &mut Criterion) {
     }
 }
 
+/// A named multi-contour case of the `scribble` group.
+type Scribble = (&'static str, Vec<Vec<[f64; 2]>>, FillRule);
+
 fn scribbles(c: &mut Criterion) {
     let mut rng = Pcg64::seed_from_u64(16);
     let squares: Vec<Vec<[f64; 2]>> = (0..3000)
@@ -357,7 +360,7 @@ fn scribbles(c: &mut Criterion) {
                 .collect()
         })
         .collect();
-    let cases: Vec<(&str, Vec<Vec<[f64; 2]>>, FillRule)> = vec![
+    let cases: Vec<Scribble> = vec![
         (
             "scribble1000_nz",
             vec![random_poly(&mut rng, 1000, 512.0)],

@@ -122,7 +122,7 @@ impl CoverageRasterizer {
     /// row with non-zero coverage to `finish` once all rows are computed and returns true.
     /// Returns false, having handed out nothing, when its work passes [`MAX_SWEEP_WORK`] or
     /// projects to pass `give_up` (its local sweeps' work so far, scaled to all rows, once
-    /// a sixteenth of them are done).
+    /// a thirty-second of them, and at least 8, are done).
     pub(super) fn sweep_rows(
         &mut self,
         rule: FillRule,
@@ -326,7 +326,7 @@ impl RowCover {
                     None => return Ok(None),
                 }
                 let done = (j - first + 1) as u64;
-                if done >= 16.max(rows / 16) && (work - fixed).saturating_mul(rows) / done > give_up
+                if done >= 8.max(rows / 32) && (work - fixed).saturating_mul(rows) / done > give_up
                 {
                     return Ok(None);
                 }

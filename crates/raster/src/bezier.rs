@@ -197,6 +197,7 @@ fn curve(out: &mut Walk, p0: Point, p1: Point, p2: Point, w: f64) {
     // The pieces in walking order; reversed at the end if the walk started from P2.
     let mut piece = Walk::default();
     let mut reversed = false;
+    let mut cut = false;
     let xx0 = (x0 - x1) as f64;
     let yy0 = (y0 - y1) as f64;
     if (x0 - x1) * (x2 - x1) > 0 {
@@ -215,7 +216,8 @@ fn curve(out: &mut Walk, p0: Point, p1: Point, p2: Point, w: f64) {
         let (x, y) = (round(px), round(py));
         // The tangent at the cut (row y) meets the legs P0P1 and P1P2.
         let ya = (px - x0 as f64) * (y1 - y0) as f64 / (x1 - x0) as f64 + y0 as f64;
-        segment(&mut piece, x0, y0, x, round(ya), x, y, ww);
+        cut_segment(&mut piece, x0, y0, x, round(ya), x, y, ww, true);
+        cut = true;
         let yb = (px - x2 as f64) * (y1 - y2) as f64 / (x1 - x2) as f64 + y2 as f64;
         y1 = round(yb);
         x0 = x;
@@ -229,7 +231,8 @@ fn curve(out: &mut Walk, p0: Point, p1: Point, p2: Point, w: f64) {
         let (px, py, ww, wn) = subdivide(x0, y0, x1, y1, x2, y2, w, t);
         let (x, y) = (round(px), round(py));
         let xa = (x1 - x0) as f64 * (py - y0 as f64) / (y1 - y0) as f64 + x0 as f64;
-        segment(&mut piece, x0, y0, round(xa), y, x, y, ww);
+        cut_segment(&mut piece, x0, y0, round(xa), y, x, y, ww, true);
+        cut = true;
         let xb = (x1 - x2) as f64 * (py - y2 as f64) / (y1 - y2) as f64 + x2 as f64;
         x1 = round(xb);
         x0 = x;
@@ -237,7 +240,7 @@ fn curve(out: &mut Walk, p0: Point, p1: Point, p2: Point, w: f64) {
         y1 = y;
         w = wn;
     }
-    segment(&mut piece, x0, y0, x1, y1, x2, y2, w * w);
+    cut_segment(&mut piece, x0, y0, x1, y1, x2, y2, w * w, cut);
     out.append(piece, reversed);
 }
 
@@ -295,8 +298,25 @@ pub(crate) fn segment(
     y2: i64,
     w: f64,
 ) {
+    cut_segment(out, x0, y0, x1, y1, x2, y2, w, false);
+}
+
+/// [`segment`] for a piece of a curve that was cut (`cut`): a straight piece is then walked
+/// as Zingl walks it rather than drawn as the symmetric midpoint line.
+#[allow(clippy::too_many_arguments)]
+fn cut_segment(
+    out: &mut Walk,
+    x0: i64,
+    y0: i64,
+    x1: i64,
+    y1: i64,
+    x2: i64,
+    y2: i64,
+    w: f64,
+    cut: bool,
+) {
     let mut piece = Walk::default();
-    let reversed = walk_segment(&mut piece, x0, y0, x1, y1, x2, y2, w);
+    let reversed = walk_segment(&mut piece, x0, y0, x1, y1, x2, y2, w, cut);
     out.append(piece, reversed);
 }
 
@@ -311,6 +331,7 @@ fn walk_segment(
     mut x2: i64,
     mut y2: i64,
     mut w: f64,
+    cut: bool,
 ) -> bool {
     let (sxi, syi) = (x2 - x1, y2 - y1);
     let mut dx = (x0 - x2) as f64;
@@ -323,11 +344,19 @@ fn walk_segment(
     // pixel, which the walk's budget and overshoot checks absorb.
     let mut reversed = false;
     if cur == 0.0 || w <= 0.0 {
-        // A straight segment: the midpoint line, the same from both ends.
-        out.line(
-            Point::new(x0 as i32, y0 as i32),
-            Point::new(x2 as i32, y2 as i32),
-        );
+        if cut {
+            // A straight piece after a cut (P1 on the chord, often a rounded cut point on
+            // P0): Zingl's line walk, as his algorithm and skimage draw it. The symmetric
+            // midpoint line can break a tie towards a pixel an earlier piece already drew,
+            // and dropping that repeat would leave a gap in the curve.
+            out.needle(x0, y0, x2, y2);
+        } else {
+            // A straight segment: the midpoint line, the same from both ends.
+            out.line(
+                Point::new(x0 as i32, y0 as i32),
+                Point::new(x2 as i32, y2 as i32),
+            );
+        }
         return false;
     }
     {
@@ -364,10 +393,10 @@ fn walk_segment(
             let my = round((fy0 + 2.0 * w * fy1 + fy2) * k / 2.0);
             let ax = round((w * fx1 + fx0) * k);
             let ay = round((w * fy1 + fy0) * k);
-            segment(out, x0, y0, ax, ay, mx, my, half);
+            cut_segment(out, x0, y0, ax, ay, mx, my, half, cut);
             let bx = round((w * fx1 + fx2) * k);
             let by = round((w * fy1 + fy2) * k);
-            segment(out, mx, my, bx, by, x2, y2, half);
+            cut_segment(out, mx, my, bx, by, x2, y2, half, cut);
             return reversed;
         }
         let mut err = dx + dy - xy;

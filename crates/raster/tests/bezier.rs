@@ -274,3 +274,24 @@ fn the_bucketed_distance_is_the_brute_force_one() {
         }
     }
 }
+
+/// A straight piece after a cut is walked as Zingl walks a line: the symmetric midpoint line
+/// broke this piece's tie towards a pixel the previous piece had drawn, and dropping that
+/// repeat left the curve with a gap between (33, 34) and (34, 32).
+#[test]
+fn a_straight_piece_after_a_cut_leaves_no_gap() {
+    let pts = quad_bezier_points(
+        Point::new(32, 18),
+        Point::new(31, 39),
+        Point::new(34, 32),
+        1.0,
+    )
+    .unwrap();
+    for w in pts.windows(2) {
+        assert!(
+            (w[0].x - w[1].x).abs() <= 1 && (w[0].y - w[1].y).abs() <= 1,
+            "{pts:?}"
+        );
+    }
+    assert_eq!(pts.last(), Some(&Point::new(34, 32)));
+}

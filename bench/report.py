@@ -156,6 +156,18 @@ def resvg_table(run):
     rej = run["rejected"]
     out += ["", f"Left out of both totals: files rejected by scanray ({rej['scanray']}) or by "
             f"resvg ({rej['resvg']}). Peer: {run['resvg_version'] or 'resvg'}."]
+    ip = run.get("in_process")
+    if ip:
+        out += ["", f"In one process (parse and render to pixels, no PNG encoding, best of "
+                f"{ip['repeats']}; `cargo bench -p scanray-svg --bench vs_resvg`):", "",
+                "| area | files | scanray | resvg | ratio (resvg / scanray) |",
+                "|---|---:|---:|---:|---:|"]
+        for r in ip["rows"] + [{"area": "**all**", **ip["total"]}]:
+            out.append(f"| {r['area']} | {r['files']} | {r['scanray_s']:.2f} s "
+                       f"| {r['resvg_s']:.2f} s | {ratio(r['resvg_s'], r['scanray_s'])} |")
+        rej = ip["rejected"]
+        out += ["", f"Left out: files rejected by scanray ({rej['scanray']}) or by resvg "
+                f"({rej['resvg']})."]
     return out
 
 
@@ -275,6 +287,12 @@ def readme_block():
         out.append(readme_row(f"SVG to PNG vs resvg 0.48, whole processes, {t['files']} files of "
                               "its test suite", t["resvg_s"] / t["scanray_s"],
                               "python3 bench/vs_resvg.py"))
+        ip = rv.get("in_process")
+        if ip:
+            t = ip["total"]
+            out.append(readme_row(f"SVG parse and render vs resvg 0.48, in one process, "
+                                  f"{t['files']} files of its test suite",
+                                  t["resvg_s"] / t["scanray_s"], "python3 bench/vs_resvg.py"))
     py = results.load("python")
     if py:
         cmd = ".venv/bin/python bench/vs_python.py"

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""scanray draw vs resvg 0.48 on the copied half of resvg's test suite, as whole processes.
+"""scanray vs resvg 0.48 on the copied half of resvg's test suite, as whole processes and in
+one process.
 
-    python3 bench/vs_resvg.py [--repeats N] [--resvg PATH]
+    python3 bench/vs_resvg.py [--repeats N] [--resvg PATH] [--no-in-process]
 
 Needs the release CLI (`cargo build --release`) and the resvg CLI
 (`cargo install resvg --version 0.48.1 --locked`; found on PATH or in ~/.cargo/bin).
@@ -13,11 +14,17 @@ encoding included. The two programs alternate file by file, so load changes hit 
 alike; each file's time is the best of --repeats runs. Files that either program
 rejects (exit status not 0) are left out of both totals and counted.
 
+In-process, `cargo bench -p scanray-svg --bench vs_resvg` (crates/svg/benches/vs_resvg.rs)
+parses and renders every file with both libraries (scanray's `render_svg`; usvg's
+`Tree::from_data` and `resvg::render`) to pixels, without PNG encoding, alternating file by
+file, best of 3.
+
 Results go to bench/results/resvg.json (totals per area and overall); `python3
 bench/report.py` turns them into the table in docs/performance.md.
 """
 import argparse
 import collections
+import json
 import os
 import shutil
 import struct
@@ -58,6 +65,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--resvg")
+    ap.add_argument("--no-in-process", action="store_true")
     args = ap.parse_args()
     scanray = os.path.join(ROOT, "target/release/scanray")
     if not os.path.exists(scanray):
@@ -114,11 +122,19 @@ def main():
               f"{r['resvg_s'] / r['scanray_s']:13.2f}x")
     print(f"rejected (left out of both totals): scanray {rejected['scanray']}, "
           f"resvg {rejected['resvg']}")
+    in_process = None
+    if not args.no_in_process:
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "in_process.json")
+            subprocess.check_call(["cargo", "bench", "-p", "scanray-svg", "--bench", "vs_resvg",
+                                   "--", "--json", out], cwd=ROOT)
+            with open(out) as f:
+                in_process = json.load(f)
     import results
 
     results.save("resvg", "python3 bench/vs_resvg.py", {
         "resvg_version": version, "repeats": args.repeats, "rows": rows, "total": total,
-        "rejected": rejected})
+        "rejected": rejected, "in_process": in_process})
 
 
 if __name__ == "__main__":

@@ -216,7 +216,7 @@ fn curve(out: &mut Walk, p0: Point, p1: Point, p2: Point, w: f64) {
         let (x, y) = (round(px), round(py));
         // The tangent at the cut (row y) meets the legs P0P1 and P1P2.
         let ya = (px - x0 as f64) * (y1 - y0) as f64 / (x1 - x0) as f64 + y0 as f64;
-        cut_segment(&mut piece, x0, y0, x, round(ya), x, y, ww, true);
+        segment(&mut piece, x0, y0, x, round(ya), x, y, ww, true);
         cut = true;
         let yb = (px - x2 as f64) * (y1 - y2) as f64 / (x1 - x2) as f64 + y2 as f64;
         y1 = round(yb);
@@ -231,7 +231,7 @@ fn curve(out: &mut Walk, p0: Point, p1: Point, p2: Point, w: f64) {
         let (px, py, ww, wn) = subdivide(x0, y0, x1, y1, x2, y2, w, t);
         let (x, y) = (round(px), round(py));
         let xa = (x1 - x0) as f64 * (py - y0 as f64) / (y1 - y0) as f64 + x0 as f64;
-        cut_segment(&mut piece, x0, y0, round(xa), y, x, y, ww, true);
+        segment(&mut piece, x0, y0, round(xa), y, x, y, ww, true);
         cut = true;
         let xb = (x1 - x2) as f64 * (py - y2 as f64) / (y1 - y2) as f64 + x2 as f64;
         x1 = round(xb);
@@ -240,7 +240,7 @@ fn curve(out: &mut Walk, p0: Point, p1: Point, p2: Point, w: f64) {
         y1 = y;
         w = wn;
     }
-    cut_segment(&mut piece, x0, y0, x1, y1, x2, y2, w * w, cut);
+    segment(&mut piece, x0, y0, x1, y1, x2, y2, w * w, cut);
     out.append(piece, reversed);
 }
 
@@ -286,25 +286,10 @@ fn subdivide(
 
 /// One monotone rational segment (Zingl's `plotQuadRationalBezierSeg`): `w` is the squared
 /// middle weight, and `P1` lies between `P0` and `P2` in both coordinates. Appends the pixels
-/// from `P0` to `P2`.
+/// from `P0` to `P2`. `cut`: the segment is a piece of a curve that was cut, so a straight
+/// piece is walked as Zingl walks it rather than drawn as the symmetric midpoint line.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn segment(
-    out: &mut Walk,
-    x0: i64,
-    y0: i64,
-    x1: i64,
-    y1: i64,
-    x2: i64,
-    y2: i64,
-    w: f64,
-) {
-    cut_segment(out, x0, y0, x1, y1, x2, y2, w, false);
-}
-
-/// [`segment`] for a piece of a curve that was cut (`cut`): a straight piece is then walked
-/// as Zingl walks it rather than drawn as the symmetric midpoint line.
-#[allow(clippy::too_many_arguments)]
-fn cut_segment(
     out: &mut Walk,
     x0: i64,
     y0: i64,
@@ -393,10 +378,10 @@ fn walk_segment(
             let my = round((fy0 + 2.0 * w * fy1 + fy2) * k / 2.0);
             let ax = round((w * fx1 + fx0) * k);
             let ay = round((w * fy1 + fy0) * k);
-            cut_segment(out, x0, y0, ax, ay, mx, my, half, cut);
+            segment(out, x0, y0, ax, ay, mx, my, half, cut);
             let bx = round((w * fx1 + fx2) * k);
             let by = round((w * fy1 + fy2) * k);
-            cut_segment(out, mx, my, bx, by, x2, y2, half, cut);
+            segment(out, mx, my, bx, by, x2, y2, half, cut);
             return reversed;
         }
         let mut err = dx + dy - xy;

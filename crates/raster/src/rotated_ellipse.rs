@@ -105,19 +105,19 @@ fn ellipse_rect(x0: i64, y0: i64, x1: i64, y1: i64, zd: i64) -> Vec<Point> {
     // From the left side's touch point round the box: bottom-left, bottom-right (walked
     // backwards), top-right, top-left (backwards).
     out.append(
-        piece(&|p| segment(p, x0, y0 + ye, x0, y1, x1 - xe, y1, w)),
+        piece(&|p| segment(p, x0, y0 + ye, x0, y1, x1 - xe, y1, w, false)),
         false,
     );
     out.append(
-        piece(&|p| segment(p, x1, y1 - ye, x1, y1, x1 - xe, y1, 1.0 - w)),
+        piece(&|p| segment(p, x1, y1 - ye, x1, y1, x1 - xe, y1, 1.0 - w, false)),
         true,
     );
     out.append(
-        piece(&|p| segment(p, x1, y1 - ye, x1, y0, x0 + xe, y0, w)),
+        piece(&|p| segment(p, x1, y1 - ye, x1, y0, x0 + xe, y0, w, false)),
         false,
     );
     out.append(
-        piece(&|p| segment(p, x0, y0 + ye, x0, y0, x0 + xe, y0, 1.0 - w)),
+        piece(&|p| segment(p, x0, y0 + ye, x0, y0, x0 + xe, y0, 1.0 - w, false)),
         true,
     );
     let mut pts = out.finish();

@@ -11,52 +11,15 @@
 //!
 //! `cargo bench -p scanray-svg --bench vs_resvg -- [--repeats N] [--json FILE]`
 
+#[allow(dead_code)]
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use scanray_svg::{render_svg, Fonts, SvgOptions};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-fn suite_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/resvg-suite")
-}
-
-/// Every `.svg` below `dir` with a reference `.png` beside it, sorted.
-fn svgs(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("read the suite")
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            svgs(&p, out);
-        } else if p.extension().is_some_and(|e| e == "svg") && p.with_extension("png").exists() {
-            out.push(p);
-        }
-    }
-}
-
-/// The width in a PNG's IHDR chunk.
-fn png_width(path: &Path) -> u32 {
-    let head = std::fs::read(path).expect("read the reference PNG");
-    u32::from_be_bytes(head[16..20].try_into().unwrap())
-}
-
-/// The suite's fonts with the generic families resvg's own test run uses.
-fn suite_fonts(root: &Path) -> Fonts {
-    let mut fonts = Fonts::new();
-    fonts
-        .load_dir(&root.join("fonts"))
-        .expect("load the suite's fonts");
-    let db = fonts.database_mut();
-    db.set_serif_family("Noto Serif");
-    db.set_sans_serif_family("Noto Sans");
-    db.set_cursive_family("Yellowtail");
-    db.set_fantasy_family("Sedgwick Ave Display");
-    db.set_monospace_family("Noto Mono");
-    fonts
-}
 
 fn scanray(data: &[u8], svg: &Path, root: &Path, fonts: &Fonts, width: u32) -> Option<Duration> {
     let opts = SvgOptions {
@@ -118,17 +81,19 @@ fn main() {
     let repeats: usize = value("--repeats").map_or(3, |v| v.parse().expect("--repeats N"));
     let json = value("--json");
 
-    let root = suite_root();
-    let mut files = Vec::new();
-    svgs(&root.join("tests"), &mut files);
-    let fonts = suite_fonts(&root);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/resvg-suite");
+    let files: Vec<_> = common::list_svgs(&root.join("tests"))
+        .into_iter()
+        .filter(|p| p.with_extension("png").exists())
+        .collect();
+    let fonts = common::suite_fonts(&root);
     let db = Arc::new(fonts.database().clone());
 
     let mut areas: BTreeMap<String, Area> = BTreeMap::new();
     let (mut rejected_scanray, mut rejected_resvg) = (0usize, 0usize);
     for svg in &files {
         let data = std::fs::read(svg).expect("read the SVG");
-        let width = png_width(&svg.with_extension("png"));
+        let (width, _, _) = common::decode_png(&svg.with_extension("png"));
         let (mut best_s, mut best_r) = (Duration::MAX, Duration::MAX);
         let (mut ok_s, mut ok_r) = (true, true);
         for _ in 0..repeats.max(1) {

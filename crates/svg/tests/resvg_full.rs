@@ -70,22 +70,6 @@ impl Outcome {
     }
 }
 
-/// The suite's fonts, with the generic families that resvg's own test run maps them to.
-fn suite_fonts(root: &Path) -> Fonts {
-    let mut fonts = Fonts::new();
-    let stats = fonts
-        .load_dir(&root.join("fonts"))
-        .expect("load the suite's fonts");
-    assert!(stats.faces >= 20, "{stats:?}");
-    let db = fonts.database_mut();
-    db.set_serif_family("Noto Serif");
-    db.set_sans_serif_family("Noto Sans");
-    db.set_cursive_family("Yellowtail");
-    db.set_fantasy_family("Sedgwick Ave Display");
-    db.set_monospace_family("Noto Mono");
-    fonts
-}
-
 fn run_one(root: &Path, fonts: &Fonts, svg: &Path) -> Outcome {
     let name = svg
         .strip_prefix(root.join("tests"))
@@ -131,7 +115,7 @@ fn run_one(root: &Path, fonts: &Fonts, svg: &Path) -> Outcome {
 fn run_suite() -> Vec<Outcome> {
     let root = suite_root();
     let svgs = common::list_svgs(&root.join("tests"));
-    let fonts = suite_fonts(&root);
+    let fonts = common::suite_fonts(&root);
     let next = AtomicUsize::new(0);
     let out = Mutex::new(Vec::with_capacity(svgs.len()));
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());

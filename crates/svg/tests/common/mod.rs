@@ -3,7 +3,7 @@
 //! difference exceeds 8/255.
 
 use scanray_raster::{Antialias, Canvas};
-use scanray_svg::{render_svg, SvgOptions};
+use scanray_svg::{render_svg, Fonts, SvgOptions};
 use std::path::{Path, PathBuf};
 
 /// A channel difference above this (out of 255) makes a pixel "off".
@@ -144,4 +144,21 @@ pub fn markdown(rows: &[Row], headers: &[&str]) -> String {
         s.push_str(&format!("| {} | {} |\n", r.name, cells.join(" | ")));
     }
     s
+}
+
+/// The suite's fonts, with the generic families that resvg's own test run maps them to.
+#[allow(dead_code)] // resvg_full.rs and the vs_resvg bench use it; resvg_suite.rs does not
+pub fn suite_fonts(root: &Path) -> Fonts {
+    let mut fonts = Fonts::new();
+    let stats = fonts
+        .load_dir(&root.join("fonts"))
+        .expect("load the suite's fonts");
+    assert!(stats.faces >= 20, "{stats:?}");
+    let db = fonts.database_mut();
+    db.set_serif_family("Noto Serif");
+    db.set_sans_serif_family("Noto Sans");
+    db.set_cursive_family("Yellowtail");
+    db.set_fantasy_family("Sedgwick Ave Display");
+    db.set_monospace_family("Noto Mono");
+    fonts
 }

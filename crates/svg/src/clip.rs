@@ -10,7 +10,7 @@
 //! on) is read or written, so a clip costs the area it covers, not the canvas's.
 
 use crate::paint::affine;
-use crate::render::{convert_path, fill, Ctx};
+use crate::render::{convert_path, fill_shape, is_crisp, Ctx};
 use crate::SvgError;
 use scanray_raster::{Affine, Canvas, FillRule, Paint, Rect, Rgba8};
 
@@ -99,10 +99,11 @@ fn draw_children(
                 let contours = convert_path(p.data())
                     .transform(ts)
                     .fill_contours(ctx.opts.tolerance)?;
-                fill(
+                fill_shape(
                     &contours,
                     rule,
                     &Paint::Solid(Rgba8::BLACK),
+                    is_crisp(p),
                     p.id(),
                     mask,
                     ctx,

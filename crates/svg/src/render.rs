@@ -459,7 +459,7 @@ fn path(p: &usvg::Path, ts: &Affine, canvas: &mut Canvas, ctx: &mut Ctx) -> Resu
                     usvg::FillRule::EvenOdd => FillRule::EvenOdd,
                 };
                 let contours = user.transform(ts).fill_contours(ctx.opts.tolerance)?;
-                fill(&contours, rule, &paint, &name, canvas, ctx)?;
+                fill_shape(&contours, rule, &paint, is_crisp(p), &name, canvas, ctx)?;
             }
         }
     }
@@ -518,7 +518,8 @@ fn stroke(
         .into_iter()
         .map(|c| c.into_iter().map(|q| ts.apply(q)).collect())
         .collect();
-    fill(&device, FillRule::NonZero, &paint, name, canvas, ctx)
+    let crisp = is_crisp(p);
+    fill_shape(&device, FillRule::NonZero, &paint, crisp, name, canvas, ctx)
 }
 
 /// Scan-converts contours over their bounding box (clipped to the canvas) and blends them
@@ -533,6 +534,41 @@ pub(crate) fn fill(
     canvas: &mut Canvas,
     ctx: &mut Ctx,
 ) -> Result<(), SvgError> {
+    fill_shape(contours, rule, paint, false, name, canvas, ctx)
+}
+
+/// Whether a path asks for no antialiasing: `shape-rendering="crispEdges"` and
+/// `"optimizeSpeed"` do (usvg also sets them on the glyphs of `text-rendering="optimizeSpeed"`
+/// text), as resvg reads them.
+pub(crate) fn is_crisp(p: &usvg::Path) -> bool {
+    !p.rendering_mode().use_shape_antialiasing()
+}
+
+/// [`fill`], or with `crisp` a fill sampled once per pixel at its centre. A centre that lies
+/// exactly on an edge counts as inside the shape above or left of that edge, not the one
+/// below or right of it (tiny-skia rounds its edges half up, so resvg does the same): the
+/// contours move 1/256 px down and right, one step of the raster's coordinate grid, which
+/// flips only those ties.
+pub(crate) fn fill_shape(
+    contours: &[Vec<[f64; 2]>],
+    rule: FillRule,
+    paint: &Paint<'_>,
+    crisp: bool,
+    name: &str,
+    canvas: &mut Canvas,
+    ctx: &mut Ctx,
+) -> Result<(), SvgError> {
+    let nudged: Vec<Vec<[f64; 2]>>;
+    let (contours, aa) = if crisp {
+        const STEP: f64 = 1.0 / 256.0;
+        nudged = contours
+            .iter()
+            .map(|c| c.iter().map(|q| [q[0] + STEP, q[1] + STEP]).collect())
+            .collect();
+        (&nudged[..], Antialias::None)
+    } else {
+        (contours, ctx.opts.aa)
+    };
     if contours.is_empty() {
         return Ok(());
     }
@@ -542,7 +578,7 @@ pub(crate) fn fill(
     ctx.mark(bbox.intersect(&canvas.bounds()));
     // The painter streams exact coverage as runs (solid interiors as span fills) and
     // blends in the chosen space; the bounding box keeps supersampling's mask small.
-    let (aa, blend) = (ctx.opts.aa, ctx.opts.blend);
+    let blend = ctx.opts.blend;
     match ctx
         .painter
         .fill_paint_in(canvas, bbox, contours, rule, paint, aa, blend)

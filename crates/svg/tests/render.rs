@@ -696,3 +696,31 @@ fn svgz_images_are_drawn() {
     assert!(w.is_empty(), "{w:?}");
     assert_eq!(px(&c, 10, 10).a, 255);
 }
+
+/// `shape-rendering="crispEdges"` samples each pixel once at its centre: a rect over
+/// x 0.3–2.5, y 0.5–2.5 fills the pixels whose centres are inside, and a centre on its right
+/// or bottom edge counts as inside, on its left or top edge as outside (tiny-skia rounds
+/// edges half up, and so resvg's renders); `auto` keeps the exact coverage.
+#[test]
+fn crisp_edges_are_not_antialiased() {
+    let svg = |mode: &str| {
+        format!(
+            r##"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="4">
+            <rect x="0.3" y="0.5" width="2.2" height="2" fill="#000000" shape-rendering="{mode}"/>
+            </svg>"##
+        )
+    };
+    let crisp = render(&svg("crispEdges"));
+    for y in 0..4 {
+        let row: Vec<u8> = (0..4).map(|x| px(&crisp, x, y).a).collect();
+        let want = if y == 0 || y == 3 {
+            [0; 4]
+        } else {
+            [255, 255, 255, 0]
+        };
+        assert_eq!(row, want, "row {y}");
+    }
+    let smooth = render(&svg("auto"));
+    assert_eq!(px(&smooth, 0, 1).a, 178);
+    assert_eq!(px(&smooth, 2, 1).a, 128);
+}

@@ -9,13 +9,13 @@
 //!   has radius `fr` at `(fx, fy)`.
 //! - Patterns: the tile (`pattern.root()`, in tile space after usvg's viewBox and content
 //!   units) is rendered into its own canvas at the device scale of the pattern's
-//!   transform — `(|col 0|, |col 1|)` of `device · path transform · patternTransform` —
+//!   transform — the row norms `(√(a²+c²), √(b²+d²))` of `device · path transform ·
+//!   patternTransform`, tiny-skia's `get_scale`, which under a skew differ from the column
+//!   norms and so change the tile's size and (through the rounding) its period —
 //!   sized `round(w·sx) × round(h·sy)`, and then used as a repeating image shader placed
 //!   by `device · path transform · patternTransform · translate(x, y) · scale(1/sx, 1/sy)`,
-//!   as resvg does, and sampled bilinearly (resvg samples bicubically; with tiles
-//!   rendered at the device scale, bilinear matches its references more often), or
-//!   nearest-neighbour where that placement is a pure translation, as tiny-skia does
-//!   (see [`sampling`]). Tiles are bounded to [`MAX_TILE_SIDE`] pixels a side (a larger one is
+//!   as resvg does, and sampled bicubically as resvg does, or nearest-neighbour where that
+//!   placement is a pure translation, as tiny-skia does (see [`sampling`]). Tiles are bounded to [`MAX_TILE_SIDE`] pixels a side (a larger one is
 //!   rendered at a lower resolution) and patterns nest at most [`MAX_PATTERN_DEPTH`] deep.
 
 use scanray_raster::{Affine, Canvas, Filter, Gradient, ImageShader, Paint, Rgba8, Spread};
@@ -166,8 +166,7 @@ pub(crate) fn resolve<'a>(paint: &'a usvg::Paint, opacity: f32, ts: &Affine) -> 
 /// covers no pixel or a degenerate transform.
 pub(crate) fn pattern_layout(p: &usvg::Pattern, ts: &Affine) -> Option<(u32, u32, Affine, Affine)> {
     let pt = ts.then_after(&affine(p.transform()));
-    let [a, b, c, d, _, _] = pt.0;
-    let (mut sx, mut sy) = ((a * a + b * b).sqrt(), (c * c + d * d).sqrt());
+    let (mut sx, mut sy) = crate::filter::axis_scale(&pt);
     let r = p.rect();
     let (w, h) = (r.width() as f64, r.height() as f64);
     if !(sx.is_finite() && sy.is_finite() && sx > 0.0 && sy > 0.0) {
@@ -185,4 +184,41 @@ pub(crate) fn pattern_layout(p: &usvg::Pattern, ts: &Affine) -> Option<(u32, u32
         .then_after(&Affine::translate(r.x() as f64, r.y() as f64))
         .then_after(&Affine::scale(1.0 / sx, 1.0 / sy));
     Some((tw as u32, th as u32, content, place))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The first path's fill pattern in `svg`.
+    fn first_pattern(tree: &usvg::Tree) -> std::sync::Arc<usvg::Pattern> {
+        for node in tree.root().children() {
+            if let usvg::Node::Path(p) = node {
+                if let Some(usvg::Paint::Pattern(pat)) = p.fill().map(|f| f.paint()) {
+                    return pat.clone();
+                }
+            }
+        }
+        panic!("no pattern fill");
+    }
+
+    /// Under `skewX(45)` the tile is sized by the transform's row norms (√2 along x, 1 along
+    /// y), as tiny-skia's `get_scale` measures it, not by its column norms (1 and √2).
+    #[test]
+    fn skewed_pattern_tiles_use_the_row_norms() {
+        let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" width="100" height="100">
+            <pattern id="p" patternUnits="userSpaceOnUse" width="10" height="10"
+                     patternTransform="skewX(45)">
+              <rect width="5" height="5" fill="#000000"/></pattern>
+            <rect width="100" height="100" fill="url(#p)"/></svg>"##;
+        let (tree, _) = crate::parse(svg.as_bytes()).unwrap();
+        let pat = first_pattern(&tree);
+        let (w, h, _, place) = pattern_layout(&pat, &Affine::IDENTITY).unwrap();
+        assert_eq!((w, h), (14, 10));
+        // One tile row is exactly 10 units tall; the tile's 14 px span 14/√2 units across.
+        let [a, b, c, d, _, _] = place.0;
+        assert!((d - 1.0).abs() < 1e-6 && b.abs() < 1e-9, "{:?}", place.0);
+        assert!((a - 1.0 / 2f64.sqrt()).abs() < 1e-6, "{:?}", place.0);
+        assert!((c - 1.0).abs() < 1e-6, "{:?}", place.0);
+    }
 }

@@ -433,7 +433,7 @@ fn paint_of(
                 crate::paint::is_straight(ts) && crate::paint::is_straight(&affine(p.transform()));
             Ok(Some(Resolved::Pattern {
                 tile,
-                filter: crate::paint::sampling(&place, straight, Filter::Bilinear),
+                filter: crate::paint::sampling(&place, straight, Filter::Bicubic),
                 to_device: place,
                 opacity: (opacity * 255.0).round().clamp(0.0, 255.0) as u8,
             }))

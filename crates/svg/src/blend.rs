@@ -6,7 +6,8 @@
 //! `co = (1 − αb)·αs·Cs + (1 − αs)·αb·Cb + αs·αb·B(Cb, Cs)` (premultiplied) and
 //! `αo = αs + αb·(1 − αs)`, where `B` is the mode's blend function: per channel for the
 //! separable modes, and through `Lum`, `Sat`, `SetLum`, `SetSat` and `ClipColor` for
-//! `hue`, `saturation`, `color` and `luminosity`, exactly as the specification writes them.
+//! `hue`, `saturation`, `color` and `luminosity` as the specification writes them, except
+//! that `ClipColor` clamps negative channels as tiny-skia does (see [`clip_color`]).
 //! Only the `region` the layer drew on is read or written.
 
 use scanray_raster::{Canvas, Rect};
@@ -69,18 +70,25 @@ fn lum(c: Rgb) -> f32 {
     0.3 * c[0] + 0.59 * c[1] + 0.11 * c[2]
 }
 
+/// ClipColor as tiny-skia (and so resvg) computes it, which differs from the specification
+/// where a channel is negative: the specification pulls every channel towards the
+/// luminosity until the smallest is 0; tiny-skia applies that only when all three are
+/// negative and otherwise clamps the negative channels to 0 after the upper clip (which
+/// both do alike, with the minimum, maximum and luminosity of the unclipped colour).
+/// The suite's references follow tiny-skia, so this does too.
 fn clip_color(c: Rgb) -> Rgb {
     let l = lum(c);
     let n = c[0].min(c[1]).min(c[2]);
     let x = c[0].max(c[1]).max(c[2]);
-    let mut c = c;
-    if n < 0.0 {
-        c = c.map(|v| l + (v - l) * l / (l - n));
-    }
-    if x > 1.0 {
-        c = c.map(|v| l + (v - l) * (1.0 - l) / (x - l));
-    }
-    c
+    c.map(|mut v| {
+        if x < 0.0 {
+            v = l + (v - l) * l / (l - n);
+        }
+        if x > 1.0 {
+            v = l + (v - l) * (1.0 - l) / (x - l);
+        }
+        v.max(0.0)
+    })
 }
 
 fn set_lum(c: Rgb, l: f32) -> Rgb {
@@ -202,5 +210,18 @@ mod tests {
         let all = canvas.bounds();
         composite(&mut canvas, &layer, all, 255, M::Difference);
         assert_eq!(canvas.data(), &[200, 100, 50, 255]);
+    }
+
+    /// `saturation` of a saturated source over mid green: SetLum takes the fully saturated
+    /// green (0, 1, 0) down to the backdrop's luminosity, leaving red and blue negative;
+    /// tiny-skia clamps them to 0 (green 1 − 0.59·(1 − 0.5) = 0.705), where the
+    /// specification's ClipColor would pull green back to the backdrop's 0.5.
+    #[test]
+    fn clip_color_clamps_negative_channels_as_tiny_skia() {
+        let out = blend(M::Saturation, [0.0, 0.5, 0.0], [1.0, 1.0, 0.0]);
+        let want = [0.0, 1.0 - 0.59 * 0.5, 0.0];
+        for k in 0..3 {
+            assert!((out[k] - want[k]).abs() < 1e-6, "{out:?}");
+        }
     }
 }

@@ -1,5 +1,8 @@
 //! `feMorphology` (Filter Effects 1 §9.14): each channel's minimum (`erode`) or maximum
-//! (`dilate`) over the `(2⌈rx⌉+1) × (2⌈ry⌉+1)` window, capped at the image size. Pixels
+//! (`dilate`) over a `2⌈rx⌉ × 2⌈ry⌉` window, capped at the image size, from `x − ⌈rx⌉` to
+//! `x + ⌈rx⌉ − 1` (and likewise in y). The specification's window is `2r + 1` wide and
+//! centred; resvg's is one pixel narrower, ending before the pixel's right and bottom
+//! neighbours at distance `⌈r⌉`, and the suite's references are resvg's. Pixels
 //! outside the image are left out of the window, as resvg does, so erosion does not eat in
 //! from the image's edges. Min and max over a rectangle are separable: rows, then columns.
 //! A radius that is not positive on either axis gives a transparent image. Each pass costs
@@ -66,9 +69,9 @@ pub(crate) fn apply(mut p: Pixmap, op: MorphologyOperator, rx: f64, ry: f64) -> 
     }
     let erode = op == MorphologyOperator::Erode;
     let (w, h) = (p.width, p.height);
-    // The window as resvg sizes it: columns = min(2⌈r⌉+1, size), target at columns/2.
+    // The window as resvg sizes it: columns = min(2⌈r⌉, size), target at columns/2.
     let span = |r: f64, len: usize| {
-        let cols = ((r.ceil().min(1.0e9) as usize) * 2 + 1).min(len);
+        let cols = ((r.ceil().min(1.0e9) as usize) * 2).min(len);
         let target = cols / 2;
         (target, cols - target - 1)
     };
@@ -96,7 +99,8 @@ pub(crate) fn apply(mut p: Pixmap, op: MorphologyOperator, rx: f64, ry: f64) -> 
 mod tests {
     use super::*;
 
-    /// Separable min/max equals the direct 2-D window.
+    /// Separable min/max equals the direct 2-D window, `2⌈r⌉` wide and ending at `+⌈r⌉ − 1`
+    /// (rx 1.5: x − 2 ..= x + 1; ry 1: y − 1 ..= y).
     #[test]
     fn separable_equals_the_direct_window() {
         let (w, h) = (9, 7);
@@ -115,8 +119,8 @@ mod tests {
             for y in 0..h as i64 {
                 for x in 0..w as i64 {
                     let mut acc = if erode { [255u8; 4] } else { [0u8; 4] };
-                    for yy in y - 1..=y + 1 {
-                        for xx in x - 2..=x + 2 {
+                    for yy in y - 1..=y {
+                        for xx in x - 2..=x + 1 {
                             if xx < 0 || yy < 0 || xx >= w as i64 || yy >= h as i64 {
                                 continue;
                             }

@@ -5,22 +5,31 @@
 //! # Method
 //! Per pixel row, every edge that crosses it gives one *piece*: the straight segment
 //! between its points at the row's top and bottom (or its ends), the x at a row boundary
-//! computed once by the same formula for the rows on both sides, so the pieces form the
-//! closed polygon exactly. Three difference arrays over the row's cells, filled in O(1)
-//! per piece and summed once, give per cell `c`:
-//! - `m`: the pieces that meet the closed cell (x-range of the piece meets `[c, c+1]`);
+//! computed once and carried from the row above to the row below, so the pieces form the
+//! closed polygon exactly. Difference arrays over the row's cells, filled in O(1) per
+//! piece and summed once, give per cell `c`:
 //! - `wr`: the winding just below the row's top at `x = c + ½ + ε` (pieces starting at the
-//!   top with `x ≤ c + ½`);
+//!   top with `x ≤ c + ½`), the cell's *reference point*;
 //! - `v`: the winding just below the row's top at `x = c − ε` (pieces starting at the top
-//!   with `x < c`).
+//!   with `x < c`);
+//! - `p` and `n`: how far the winding can rise and fall inside the cell (kept as `p + n`
+//!   and `p − n`, eight updates per piece).
 //!
 //! A straight path from the reference point to any point inside the cell crosses each
-//! piece that meets the cell at most once and no other piece, and every piece has winding
-//! ±1, so the winding inside the cell stays within `wr ± m`. So a cell with `m = 0` is
-//! inside or outside whole (`wr` decides, either rule), and under non-zero a cell with
-//! `|wr| > m` is full whatever its pieces do. Only the other cells, the *uncertain* ones, need
-//! their area: each maximal run `[a, b)` of them is swept exactly by the band sweep, with
-//! the pieces clipped to `a ≤ x ≤ b` and the winding left of the run given by vertical
+//! piece that meets the closed cell (x-range of the piece meets `[c, c+1]`) at most once
+//! and no other piece, and crossing a piece changes the winding by the piece's winding `w`
+//! when the path goes from the piece's left (smaller x at the same height) to its right,
+//! by `−w` the other way. The reference point's side of the piece's line is fixed, so each
+//! piece can only raise the winding (it adds `|w|` to `p`) or only lower it (it adds `|w|`
+//! to `n`); a piece starting inside the row, whose line's x at the top is extrapolated,
+//! adds to both where that x is within a rounding margin of the reference point, and so
+//! does a horizontal edge. The side changes once along the row, at the line's x at the
+//! row's top, so `p` and `n` are difference arrays too. The winding inside the cell stays
+//! within `[wr − n, wr + p]`: a cell that no piece meets (`p + n = 0`) is inside or
+//! outside whole (`wr` decides, either rule), and under non-zero a cell with `wr − n > 0`
+//! or `wr + p < 0` is full whatever its pieces do. Only the other cells, the *uncertain*
+//! ones, need their area: each maximal run `[a, b)` of them is swept exactly by the band
+//! sweep, with the pieces clipped to `a ≤ x ≤ b` and the winding left of the run given by vertical
 //! edges on `x = a`: `v` of cell `a` down the whole row, and at every height where a piece
 //! crosses `x = a` the change it makes (a piece leaving the left side takes its winding
 //! away, one entering adds it). The winding left of `x = a` changes nowhere else inside the
@@ -66,6 +75,51 @@ struct Piece {
     c_hi: u32,
 }
 
+/// An edge crossing the current row: its line and where it enters the row, the x at a row
+/// boundary carried over from the row above so both rows use the same value.
+#[derive(Debug, Clone, Copy)]
+struct Live {
+    x0: f64,
+    y0: f64,
+    x1: f64,
+    y1: f64,
+    dxdy: f64,
+    yt: f64,
+    xt: f64,
+    winding: i32,
+}
+
+impl Live {
+    /// The edge `e` entering the row that starts at `ytop` (`e.y0 < ytop + 1`).
+    fn enter(e: &FloatEdge, ytop: f64) -> Self {
+        let (yt, xt) = if e.y0 >= ytop {
+            (e.y0, e.x0)
+        } else {
+            (ytop, e.x_at(ytop))
+        };
+        Live {
+            x0: e.x0,
+            y0: e.y0,
+            x1: e.x1,
+            y1: e.y1,
+            dxdy: e.dxdy,
+            yt,
+            xt,
+            winding: e.winding,
+        }
+    }
+
+    /// The point where the edge leaves the row ending at `ybot` (`FloatEdge::x_at`'s value).
+    #[inline(always)]
+    fn exit(&self, ybot: f64) -> (f64, f64) {
+        if self.y1 <= ybot {
+            (self.y1, self.x1)
+        } else {
+            (ybot, self.x0 + (ybot - self.y0) * self.dxdy)
+        }
+    }
+}
+
 /// A maximal run of uncertain cells `a..b` of the row, with the winding `v` just left of
 /// `x = a` below the row's top.
 #[derive(Debug, Clone, Copy)]
@@ -78,10 +132,14 @@ struct Run {
 /// The working buffers of the row path.
 #[derive(Debug, Default, Clone)]
 pub(super) struct RowCover {
-    active: Vec<u32>,
+    /// The edges crossing the current row, copied in admission order: the row loop reads
+    /// them in sequence instead of chasing indices into the whole edge list.
+    active: Vec<Live>,
     pieces: Vec<Piece>,
     /// Difference arrays over the row's cells (`w + 1` entries, all 0 between rows).
-    mdiff: Vec<i64>,
+    /// `p + n` and `p − n` per cell (module docs), so one piece costs eight updates.
+    tdiff: Vec<i64>,
+    ddiff: Vec<i64>,
     wdiff: Vec<i64>,
     vdiff: Vec<i64>,
     runs: Vec<Run>,
@@ -192,7 +250,12 @@ impl RowCover {
         let nonzero = rule == FillRule::NonZero;
         let wf = w as f64;
         let wi = w as i64;
-        for d in [&mut self.mdiff, &mut self.wdiff, &mut self.vdiff] {
+        for d in [
+            &mut self.tdiff,
+            &mut self.ddiff,
+            &mut self.wdiff,
+            &mut self.vdiff,
+        ] {
             d.clear();
             d.resize(w + 1, 0);
         }
@@ -213,55 +276,72 @@ impl RowCover {
             let ytop = j as f64;
             let ybot = ytop + 1.0;
             while next < n && edges[by_top[next] as usize].y0 < ybot {
-                self.active.push(by_top[next]);
+                self.active
+                    .push(Live::enter(&edges[by_top[next] as usize], ytop));
                 next += 1;
             }
             // Pieces, and the three difference arrays.
             self.pieces.clear();
             let mut kept = 0;
             for r in 0..self.active.len() {
-                let k = self.active[r];
-                let e = &edges[k as usize];
+                let e = &mut self.active[r];
                 if e.y1 <= ytop {
                     continue;
                 }
-                self.active[kept] = k;
+                let (yt, xt) = (e.yt, e.xt);
+                let (yb, xb) = e.exit(ybot);
+                (e.yt, e.xt) = (yb, xb);
+                let (winding, dxdy) = (e.winding, e.dxdy);
+                if kept != r {
+                    self.active[kept] = self.active[r];
+                }
                 kept += 1;
-                let (yt, xt) = if e.y0 >= ytop {
-                    (e.y0, e.x0)
-                } else {
-                    (ytop, e.x_at(ytop))
-                };
-                let (yb, xb) = if e.y1 <= ybot {
-                    (e.y1, e.x1)
-                } else {
-                    (ybot, e.x_at(ybot))
-                };
-                if yt == ytop {
-                    let cf = ceil_i64(xt - 0.5).max(0);
-                    if cf < wi {
-                        self.wdiff[cf as usize] += e.winding as i64;
+                // The reference points `c + ½` left of the piece's line at the row's top
+                // are the cells `c < s_lo`, those right of it `c ≥ s_hi`.
+                let (s_lo, s_hi) = if yt == ytop {
+                    let cf = ceil_i64(xt - 0.5);
+                    if (0..wi).contains(&cf) {
+                        self.wdiff[cf as usize] += winding as i64;
+                    } else if cf < 0 {
+                        self.wdiff[0] += winding as i64;
                     }
                     let cv = (floor_i64(xt) + 1).max(0);
                     if cv < wi {
-                        self.vdiff[cv as usize] += e.winding as i64;
+                        self.vdiff[cv as usize] += winding as i64;
                     }
-                }
-                let (lo, hi) = if xt <= xb { (xt, xb) } else { (xb, xt) };
+                    // `wr` puts its reference point just right of `x = c + ½`, so a piece
+                    // through `c + ½` lies left of it: the tie needs no margin.
+                    (cf, cf)
+                } else {
+                    split_below(xt, yt, ytop, dxdy, wi)
+                };
+                let lo = xt.min(xb);
+                let hi = xt.max(xb);
                 if hi >= 0.0 && lo <= wf {
                     let c_lo = (ceil_i64(lo) - 1).max(0);
                     let c_hi = floor_i64(hi).min(wi - 1);
                     if c_lo <= c_hi {
-                        self.mdiff[c_lo as usize] += 1;
-                        self.mdiff[c_hi as usize + 1] -= 1;
+                        let s_lo = s_lo.clamp(c_lo, c_hi + 1) as usize;
+                        let s_hi = (s_hi.clamp(c_lo, c_hi + 1) as usize).max(s_lo);
+                        let (c_lo, c_end) = (c_lo as usize, c_hi as usize + 1);
+                        let w = winding as i64;
+                        let a = w.abs();
+                        self.tdiff[c_lo] += a;
+                        self.tdiff[c_end] -= a;
+                        self.tdiff[s_lo] += a;
+                        self.tdiff[s_hi] -= a;
+                        self.ddiff[c_lo] += w;
+                        self.ddiff[s_lo] -= w;
+                        self.ddiff[s_hi] -= w;
+                        self.ddiff[c_end] += w;
                         self.pieces.push(Piece {
                             xt,
                             yt,
                             xb,
                             yb,
-                            winding: e.winding,
+                            winding,
                             c_lo: c_lo as u32,
-                            c_hi: c_hi as u32,
+                            c_hi: c_end as u32 - 1,
                         });
                     }
                 }
@@ -277,8 +357,10 @@ impl RowCover {
                 let c_lo = (ceil_i64(f.lo) - 1).max(0);
                 let c_hi = floor_i64(f.hi).min(wi - 1);
                 if c_lo <= c_hi {
-                    self.mdiff[c_lo as usize] += 1;
-                    self.mdiff[c_hi as usize + 1] -= 1;
+                    // It may raise and lower the winding: `p` and `n` both gain `|d|`.
+                    let d = 2 * (f.d as i64).abs().max(1);
+                    self.tdiff[c_lo as usize] += d;
+                    self.tdiff[c_hi as usize + 1] -= d;
                 }
                 next_flat += 1;
             }
@@ -295,17 +377,20 @@ impl RowCover {
             }
             // Certify the cells; collect the runs of uncertain ones.
             self.runs.clear();
-            let (mut m, mut wr, mut v) = (0i64, 0i64, 0i64);
+            let (mut t, mut d, mut wr, mut v) = (0i64, 0i64, 0i64, 0i64);
             for c in 0..w {
-                m += self.mdiff[c];
+                t += self.tdiff[c];
+                d += self.ddiff[c];
                 wr += self.wdiff[c];
                 v += self.vdiff[c];
-                self.mdiff[c] = 0;
+                self.tdiff[c] = 0;
+                self.ddiff[c] = 0;
                 self.wdiff[c] = 0;
                 self.vdiff[c] = 0;
-                self.row[c] = if m == 0 {
+                // With p = (t + d) / 2 and n = (t − d) / 2: wr − n > 0 or wr + p < 0.
+                self.row[c] = if t == 0 {
                     inside(wr, mask) as u8 as f32
-                } else if nonzero && wr.abs() > m {
+                } else if nonzero && (2 * wr - t + d > 0 || 2 * wr + t + d < 0) {
                     1.0
                 } else {
                     match self.runs.last_mut() {
@@ -319,7 +404,8 @@ impl RowCover {
                     0.0
                 };
             }
-            self.mdiff[w] = 0;
+            self.tdiff[w] = 0;
+            self.ddiff[w] = 0;
             if !self.runs.is_empty() {
                 match self.cover_runs(rule, ytop, row_flats, inner, work)? {
                     Some(wk) => work = wk,
@@ -451,6 +537,20 @@ impl RowCover {
         }
         Ok(Some(work))
     }
+}
+
+/// `(s_lo, s_hi)` for a piece that starts at `(xt, yt)` below the row's top `ytop`: the
+/// cells whose reference point `(c + ½, ytop)` lies surely left of the piece's line are
+/// `c < s_lo`, surely right `c ≥ s_hi`; the line's x at the top is extrapolated, so a
+/// margin far above its rounding makes the cells near it count both ways.
+fn split_below(xt: f64, yt: f64, ytop: f64, dxdy: f64, wi: i64) -> (i64, i64) {
+    let x0 = xt + (ytop - yt) * dxdy;
+    if !x0.is_finite() {
+        return (0, wi);
+    }
+    let x0 = x0.clamp(-2.0, wi as f64 + 2.0);
+    let tol = 1e-9 * (1.0 + x0.abs() + (xt - x0).abs());
+    (ceil_i64(x0 - 0.5 - tol), floor_i64(x0 - 0.5 + tol) + 1)
 }
 
 /// Clips piece `p` to the run `xa ≤ x ≤ xb` of the row starting at `ytop`, in the run's

@@ -101,8 +101,8 @@ pub use path::stroke::{LineCap, LineJoin, Stroke};
 pub use path::{Affine, Path, Polyline, Segment, DEFAULT_TOLERANCE};
 pub use polygon::{
     polygon_coverage, polygon_coverage_into, polygon_mask, polygon_spans, polygon_spans_into,
-    polygon_supersample, Antialias, CoverageRasterizer, CoverageRun, FillRule, RunSink,
-    ScanlineFiller, MAX_SWEEP_WORK,
+    polygon_supersample, polygon_supersample_path, Antialias, CoverageRasterizer, CoverageRun,
+    FillRule, RunSink, ScanlineFiller, MAX_SWEEP_WORK,
 };
 pub use rotated_ellipse::{rotated_ellipse_points, ROTATED_ELLIPSE_DISTANCE_BOUND};
 pub use span::Span;

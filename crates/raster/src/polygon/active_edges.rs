@@ -151,6 +151,10 @@ fn dda_step<L: Lane>(q: L, r: L, d: L, qs: L, rs: L) -> (L, L) {
 /// Edges per [`Group`].
 const GROUP: usize = 4;
 
+/// Below this many active edges a row always takes the sorted path: sorting them costs
+/// next to nothing ([`ActiveEdgeList::prefers_dense`]).
+pub const DENSE_MIN_EDGES: usize = 32;
+
 /// The DDA constants and remainders of [`GROUP`] consecutive edges of the list, lane by
 /// lane (a structure of arrays per group, next to the dense `q` array): one group's step is
 /// a few vector instructions.
@@ -308,6 +312,13 @@ pub struct ActiveEdgeList<L: Lane = i64> {
     heavy: u8,
     /// Scratch of the full sort.
     scratch: Vec<(Lanes<L>, EdgeMeta)>,
+    /// The list is in order of `q` (the sorted path); false after a step or merge of the
+    /// dense path, which leaves the order as it falls.
+    sorted: bool,
+    /// The dense path's per-column winding changes, all 0 between rows.
+    deltas: Vec<i32>,
+    /// The width of the clamped crossing range of the last dense row.
+    range: i64,
 }
 
 impl<L: Lane> Default for ActiveEdgeList<L> {
@@ -325,6 +336,9 @@ impl<L: Lane> Default for ActiveEdgeList<L> {
             all_bounds: false,
             heavy: 0,
             scratch: Vec::new(),
+            sorted: true,
+            deltas: Vec::new(),
+            range: 0,
         }
     }
 }
@@ -339,6 +353,42 @@ impl<L: Lane> ActiveEdgeList<L> {
         self.next_retire = i64::MAX;
         self.bidx_valid = false;
         self.heavy = 0;
+        self.sorted = true;
+    }
+
+    /// Whether the list is in order of `q`: rows read with [`ActiveEdgeList::emit_row`] and
+    /// [`ActiveEdgeList::emit_runs`] need it; [`ActiveEdgeList::emit_dense`] does not.
+    #[inline(always)]
+    pub fn is_sorted(&self) -> bool {
+        self.sorted
+    }
+
+    /// Lets the (empty or just cleared) list take edges in any order from now on: merges
+    /// append, and the next [`ActiveEdgeList::advance`] asked to keep it sorted sorts it.
+    pub fn unsorted(&mut self) {
+        self.sorted = false;
+        self.bidx_valid = false;
+    }
+
+    /// The cost estimate that chooses the path of the next row: the dense path when the
+    /// list holds at least [`DENSE_MIN_EDGES`] edges and a sort of them,
+    /// `n·⌈log2 n⌉`, would cost at least the width of the columns their crossings span
+    /// in `[cx0, cx1]` (on the last row). Both paths give the same pixels; the estimate
+    /// only keeps each where it is cheap: the dense row costs `O(n + width)`, a sorted row
+    /// `O(n)` without crossings and up to `O(n log n)` with many.
+    pub fn prefers_dense(&self, cx0: i64, cx1: i64) -> bool {
+        let n = self.meta.len();
+        if n < DENSE_MIN_EDGES {
+            return false;
+        }
+        let range = if self.sorted {
+            let c = |q: L| q.wide().clamp(cx0, cx1);
+            c(self.q[n - 1]) - c(self.q[0])
+        } else {
+            self.range
+        };
+        let log = (usize::BITS - (n - 1).leading_zeros()) as i64;
+        n as i64 * log >= range
     }
 
     /// Sizes the groups for `n` edges (which must equal the new `meta.len()`) and writes
@@ -414,10 +464,12 @@ impl<L: Lane> ActiveEdgeList<L> {
         let m = EdgeMeta::of(e);
         self.meta.push(m);
         let eq = L::of(e.q);
+        // An unsorted list takes the edge at its end.
+        let sorted = self.sorted;
         // (`j <= n` in every index below.)
         let mut sl = self.slots_to(n);
         let mut j = n;
-        while j > 0 && sl.q[j - 1] > eq {
+        while sorted && j > 0 && sl.q[j - 1] > eq {
             sl.move_slot(j - 1, j);
             j -= 1;
         }
@@ -431,7 +483,8 @@ impl<L: Lane> ActiveEdgeList<L> {
     #[inline(never)]
     fn merge_queue(&mut self) {
         self.bidx_valid = false;
-        if self.incoming.len() <= 4 {
+        if self.incoming.len() <= 4 || !self.sorted {
+            // (An unsorted list appends them all.)
             // Most buckets hold one or two edges (a local minimum of a contour): each is
             // appended and moved down past the listed edges with a greater `q` (equal ones
             // stay before it, and queued edges keep their order among themselves).
@@ -562,13 +615,28 @@ impl<L: Lane> ActiveEdgeList<L> {
         }
         self.scratch = all;
         self.bidx_valid = false;
+        self.sorted = true;
     }
 
-    /// Steps every edge to the next scanline and restores the order by `q` when a step
-    /// made two edges cross.
+    /// Steps every edge to the next scanline; with `keep_sorted`, restores the order by `q`
+    /// when a step made two edges cross (or sorts a list the dense path left unsorted),
+    /// else leaves the order as it falls.
     #[inline]
-    fn step(&mut self) {
-        if step_groups(&mut self.q, &mut self.g) {
+    fn step(&mut self, keep_sorted: bool) {
+        let disorder = step_groups(&mut self.q, &mut self.g);
+        self.reorder(keep_sorted, disorder);
+    }
+
+    /// After a step: with `keep_sorted`, sorts the list if the step left it out of order
+    /// (`disorder`) or it was unsorted; without, marks it unsorted.
+    #[inline(always)]
+    fn reorder(&mut self, keep_sorted: bool, disorder: bool) {
+        if !keep_sorted {
+            self.sorted = false;
+            self.bidx_valid = false;
+        } else if !self.sorted {
+            self.full_sort();
+        } else if disorder {
             self.sort();
         }
     }
@@ -577,19 +645,32 @@ impl<L: Lane> ActiveEdgeList<L> {
     /// an edge whose last row is `y` is replaced, in its slot, by its successor
     /// ([`ActiveEdge::succ`], from `table`, which starts at `y + 1`), marked in `placed` so
     /// that its bucket does not merge it again, or dropped when it has none. Then restores
-    /// the order by `q` if anything moved out of it. At a vertex that is not a local
+    /// the order by `q` if anything moved out of it (with `keep_sorted`; the dense path
+    /// passes false and leaves the order as it falls). At a vertex that is not a local
     /// extremum this costs nothing beyond the step: no compaction, no merge.
     #[inline(always)]
-    pub fn advance(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
+    pub fn advance(
+        &mut self,
+        y: i64,
+        table: &[ActiveEdge],
+        placed: &mut [bool],
+        keep_sorted: bool,
+    ) {
         if y < self.next_retire {
-            self.step();
+            self.step(keep_sorted);
         } else {
-            self.advance_retiring(y, table, placed);
+            self.advance_retiring(y, table, placed, keep_sorted);
         }
     }
 
     #[inline(never)]
-    fn advance_retiring(&mut self, y: i64, table: &[ActiveEdge], placed: &mut [bool]) {
+    fn advance_retiring(
+        &mut self,
+        y: i64,
+        table: &[ActiveEdge],
+        placed: &mut [bool],
+        keep_sorted: bool,
+    ) {
         let n = self.meta.len();
         // Step every edge (those that retire too, one row past their last: the result is
         // overwritten or dropped, and stays in the lanes, see the module documentation),
@@ -636,13 +717,12 @@ impl<L: Lane> ActiveEdgeList<L> {
         // the step may have made two edges cross): a branch-free check of every
         // neighbouring pair, then the sort only if one is out of order.
         let q = &self.q[..self.meta.len()];
-        let disorder = q
-            .iter()
-            .zip(q.iter().skip(1))
-            .fold(false, |d, (a, b)| d | (b < a));
-        if disorder {
-            self.sort();
-        }
+        let disorder = keep_sorted
+            && self.sorted
+            && q.iter()
+                .zip(q.iter().skip(1))
+                .fold(false, |d, (a, b)| d | (b < a));
+        self.reorder(keep_sorted, disorder);
     }
 
     /// Shrinks the list from `n` edges to its first `k` (which hold the edges kept),
@@ -746,6 +826,67 @@ impl<L: Lane> ActiveEdgeList<L> {
                 if a < cx1 {
                     emit(a, cx1);
                 }
+            }
+        }
+    }
+
+    /// Emits the maximal inside runs of the current row, clipped to `[cx0, cx1)`, from the
+    /// list in any order (the dense path): `emit(x0, x1)` with `x0 < x1`, sorted, and no two
+    /// touching. Pixel x is inside when the fill rule holds for the winding sum of the
+    /// edges with `q <= x`, so each edge adds its winding at column `q` (clamped to
+    /// `[cx0, cx1]`: an edge left of the clip counts from its first column, one right of it
+    /// at `cx1`, where no pixel reads it) of a difference array over the columns the
+    /// crossings span, whose prefix sum is the winding at every column: the same test on
+    /// the same exact `q` as the sorted walk, so the same pixels. Under EvenOdd the parity
+    /// of the sum of ±1 windings is the parity of the count. `O(n + width)`, no sort.
+    #[inline(never)]
+    pub fn emit_dense<const EVEN_ODD: bool>(
+        &mut self,
+        cx0: i64,
+        cx1: i64,
+        emit: &mut impl FnMut(i64, i64),
+    ) {
+        let n = self.meta.len();
+        if n == 0 {
+            return;
+        }
+        let q = &self.q[..n];
+        let (mut qmin, mut qmax) = (L::MAX, L::MIN);
+        for &v in q {
+            qmin = qmin.min(v);
+            qmax = qmax.max(v);
+        }
+        let lo = qmin.wide().clamp(cx0, cx1);
+        let hi = qmax.wide().clamp(cx0, cx1);
+        self.range = hi - lo;
+        let len = (hi - lo) as usize + 1;
+        if self.deltas.len() < len {
+            self.deltas.resize(len, 0);
+        }
+        let deltas = &mut self.deltas[..len];
+        for (&v, m) in q.iter().zip(&self.meta) {
+            deltas[(v.wide().clamp(lo, hi) - lo) as usize] += m.winding;
+        }
+        let inside = |w: i32| if EVEN_ODD { w & 1 != 0 } else { w != 0 };
+        // The winding at column lo + i, and the start of the open run; column hi's state
+        // holds on to cx1 (no crossing lies between). Every cell is returned to 0.
+        let mut w = 0i32;
+        let mut start: Option<i64> = None;
+        for (x, d) in (lo..).zip(deltas.iter_mut()) {
+            w += *d;
+            *d = 0;
+            match (start, inside(w)) {
+                (None, true) => start = Some(x),
+                (Some(a), false) => {
+                    emit(a, x);
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some(a) = start {
+            if a < cx1 {
+                emit(a, cx1);
             }
         }
     }
@@ -942,7 +1083,7 @@ mod tests {
             }
 
             // No successors: the retiring edges leave.
-            ael.advance(y, &[], &mut []);
+            ael.advance(y, &[], &mut [], true);
             let mut stepped: Vec<ActiveEdge> = want
                 .iter()
                 .filter(|e| e.last > y)

@@ -222,6 +222,20 @@ pub fn polygon_supersample(
     clip: Rect,
     n: u8,
 ) -> Result<Vec<f32>, RasterError> {
+    polygon_supersample_path(contours, rule, clip, n, None)
+}
+
+/// [`polygon_supersample`] with the filler's row path fixed as by
+/// [`ScanlineFiller::force_path`] (`Some(true)` dense, `Some(false)` sorted, `None`
+/// chosen per row): the same values whichever it is. For tests; not a stable interface.
+#[doc(hidden)]
+pub fn polygon_supersample_path(
+    contours: &[Vec<[f64; 2]>],
+    rule: FillRule,
+    clip: Rect,
+    n: u8,
+    dense: Option<bool>,
+) -> Result<Vec<f32>, RasterError> {
     if !(1..=16).contains(&n) {
         return Err(RasterError::OutOfRange(format!(
             "supersampling factor {n} is not in 1..=16"
@@ -259,7 +273,9 @@ pub fn polygon_supersample(
     );
     let w = clip.width() as usize;
     let (cx0, cy0) = (clip.x0 as i64, clip.y0 as i64);
-    ScanlineFiller::new().for_each_span(&scaled, rule, sub_clip, |s| {
+    let mut filler = ScanlineFiller::new();
+    filler.force_path(dense);
+    filler.for_each_span(&scaled, rule, sub_clip, |s| {
         let py = (s.y as i64).div_euclid(ni);
         if py < cy0 || py >= cy0 + clip.height() {
             return;

@@ -43,12 +43,33 @@ pub struct ScanlineFiller {
     /// Every vertex of the last prepared polygon lies in the clip's columns (grid x in
     /// `[256·cx0, 256·cx1]`), so every crossing `q` is in `[cx0, cx1]`.
     inside_x: bool,
+    /// The row path: `None` chooses per row, `Some(true)` the dense path on every row,
+    /// `Some(false)` the sorted path (see [`ScanlineFiller::force_path`]).
+    path: Option<bool>,
+    /// Rows read by the dense path since the filler was made.
+    dense_rows: u64,
 }
 
 impl ScanlineFiller {
     /// A new filler with empty buffers.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Fixes the row path for tests: `Some(true)` the dense path (winding prefix sums over
+    /// the columns) on every row, `Some(false)` the sorted active edge list on every row,
+    /// `None` (the default) chooses per row by cost. Both give the same pixels; not a
+    /// stable interface.
+    #[doc(hidden)]
+    pub fn force_path(&mut self, dense: Option<bool>) {
+        self.path = dense;
+    }
+
+    /// The rows read by the dense path since this filler was made: a probe of the per-row
+    /// choice for tests; not a stable interface.
+    #[doc(hidden)]
+    pub fn dense_rows(&self) -> u64 {
+        self.dense_rows
     }
 
     /// Calls `emit` with every span of the polygon inside `clip`, sorted by y then x.
@@ -83,7 +104,8 @@ impl ScanlineFiller {
         };
         let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
         let (table, placed, row) = (&self.table, &mut self.placed, &mut self.row);
-        if self.lanes32 {
+        let path = self.path;
+        self.dense_rows += if self.lanes32 {
             rows_with(
                 table,
                 placed,
@@ -92,8 +114,9 @@ impl ScanlineFiller {
                 (ry0, ry1),
                 rule,
                 (cx0, cx1),
+                path,
                 &mut emit,
-            );
+            )
         } else {
             rows_with(
                 table,
@@ -103,9 +126,10 @@ impl ScanlineFiller {
                 (ry0, ry1),
                 rule,
                 (cx0, cx1),
+                path,
                 &mut emit,
-            );
-        }
+            )
+        };
         Ok(())
     }
 
@@ -128,8 +152,8 @@ impl ScanlineFiller {
         };
         let (cx0, cx1) = (clip.x0 as i64, clip.x1 as i64);
         let (table, placed) = (&self.table, &mut self.placed);
-        let (rows, cols, inside) = ((ry0, ry1), (cx0, cx1), self.inside_x);
-        if self.lanes32 {
+        let (rows, cols, inside, path) = ((ry0, ry1), (cx0, cx1), self.inside_x, self.path);
+        self.dense_rows += if self.lanes32 {
             runs_with(
                 table,
                 placed,
@@ -138,8 +162,9 @@ impl ScanlineFiller {
                 rule,
                 cols,
                 inside,
+                path,
                 &mut sink,
-            );
+            )
         } else {
             runs_with(
                 table,
@@ -149,9 +174,10 @@ impl ScanlineFiller {
                 rule,
                 cols,
                 inside,
+                path,
                 &mut sink,
-            );
-        }
+            )
+        };
         Ok(())
     }
     /// Snaps the vertices and fills the edge table for `clip`; returns the rows to sweep
@@ -215,19 +241,42 @@ fn rows_with<L: Lane>(
     (ry0, ry1): (i64, i64),
     rule: FillRule,
     (cx0, cx1): (i64, i64),
+    path: Option<bool>,
     emit: &mut impl FnMut(i32, &[Span]),
-) {
-    sweep(table, placed, ael, ry0, ry1, |ael, y| {
-        row.clear();
-        let mut push = |s: Span| row.push(s);
-        match rule {
-            FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut push),
-            FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut push),
-        }
-        if !row.is_empty() {
-            emit(y as i32, row);
-        }
-    });
+) -> u64 {
+    sweep(
+        table,
+        placed,
+        ael,
+        (ry0, ry1),
+        (cx0, cx1),
+        path,
+        |ael, y| {
+            row.clear();
+            let mut push = |s: Span| row.push(s);
+            if ael.is_sorted() {
+                match rule {
+                    FillRule::NonZero => ael.emit_row::<false>(y, cx0, cx1, &mut push),
+                    FillRule::EvenOdd => ael.emit_row::<true>(y, cx0, cx1, &mut push),
+                }
+            } else {
+                let mut dense = |a: i64, b: i64| {
+                    push(Span {
+                        y: y as i32,
+                        x0: a as i32,
+                        x1: b as i32,
+                    })
+                };
+                match rule {
+                    FillRule::NonZero => ael.emit_dense::<false>(cx0, cx1, &mut dense),
+                    FillRule::EvenOdd => ael.emit_dense::<true>(cx0, cx1, &mut dense),
+                }
+            }
+            if !row.is_empty() {
+                emit(y as i32, row);
+            }
+        },
+    )
 }
 
 /// The unmerged runs of every row into `sink` (the sweep of
@@ -242,40 +291,53 @@ fn runs_with<L: Lane>(
     rule: FillRule,
     (cx0, cx1): (i64, i64),
     inside: bool,
+    path: Option<bool>,
     sink: &mut impl RunSink,
-) {
+) -> u64 {
     let mut run = |a: i64, b: i64, y: i64| sink.run(y as i32, a as i32, b as i32);
+    let (rows, cols) = ((ry0, ry1), (cx0, cx1));
     // When every vertex lies in the clip's columns (grid x in `[256·cx0, 256·cx1]`),
     // every crossing does, and so does its first pixel centre at or right of it:
-    // `cx0 <= q <= cx1`, and the runs need no clipping.
+    // `cx0 <= q <= cx1`, and the runs need no clipping. (The dense rows clamp anyway.)
+    macro_rules! rows {
+        ($eo:literal, $clamp:literal) => {
+            sweep(table, placed, ael, rows, cols, path, |ael, y| {
+                if ael.is_sorted() {
+                    ael.emit_runs::<$eo, $clamp>(cx0, cx1, &mut |a, b| run(a, b, y))
+                } else {
+                    ael.emit_dense::<$eo>(cx0, cx1, &mut |a, b| run(a, b, y))
+                }
+            })
+        };
+    }
     match (rule, inside) {
-        (FillRule::NonZero, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-            ael.emit_runs::<false, true>(cx0, cx1, &mut |a, b| run(a, b, y))
-        }),
-        (FillRule::NonZero, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-            ael.emit_runs::<false, false>(cx0, cx1, &mut |a, b| run(a, b, y))
-        }),
-        (FillRule::EvenOdd, false) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-            ael.emit_runs::<true, true>(cx0, cx1, &mut |a, b| run(a, b, y))
-        }),
-        (FillRule::EvenOdd, true) => sweep(table, placed, ael, ry0, ry1, |ael, y| {
-            ael.emit_runs::<true, false>(cx0, cx1, &mut |a, b| run(a, b, y))
-        }),
+        (FillRule::NonZero, false) => rows!(false, true),
+        (FillRule::NonZero, true) => rows!(false, false),
+        (FillRule::EvenOdd, false) => rows!(true, true),
+        (FillRule::EvenOdd, true) => rows!(true, false),
     }
 }
 
 /// The sweep over rows `ry0..ry1` of a filled edge table: at each row the bucket's edges
 /// (those not already placed as successors) are merged into the active list, `row(ael, y)`
-/// reads the row, and the list advances to the next row.
+/// reads the row (by the sorted walk when the list is sorted, else by the dense path), and
+/// the list advances to the next row, kept sorted or not as the next row's path needs:
+/// `path` forces it (`Some(true)` dense), else [`ActiveEdgeList::prefers_dense`] chooses.
+/// Returns the number of rows read by the dense path.
 #[inline(always)]
 fn sweep<L: Lane>(
     table: &EdgeTable<ActiveEdge>,
     placed: &mut [bool],
     ael: &mut ActiveEdgeList<L>,
-    ry0: i64,
-    ry1: i64,
+    (ry0, ry1): (i64, i64),
+    (cx0, cx1): (i64, i64),
+    path: Option<bool>,
     mut row: impl FnMut(&mut ActiveEdgeList<L>, i64),
-) {
+) -> u64 {
+    if path == Some(true) {
+        ael.unsorted();
+    }
+    let mut dense_rows = 0;
     let heads = &table.head[..(ry1 - ry0) as usize];
     for (y, &head) in (ry0..ry1).zip(heads) {
         if head != NIL {
@@ -298,11 +360,14 @@ fn sweep<L: Lane>(
             }
             ael.merge_incoming();
         }
+        dense_rows += !ael.is_sorted() as u64;
         row(ael, y);
         if y + 1 < ry1 {
-            ael.advance(y, &table.edges, placed);
+            let dense = path.unwrap_or_else(|| ael.prefers_dense(cx0, cx1));
+            ael.advance(y, &table.edges, placed, !dense);
         }
     }
+    dense_rows
 }
 
 #[cfg(test)]

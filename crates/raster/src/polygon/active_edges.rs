@@ -71,6 +71,17 @@
 //! the clip's right side. [`ScanlineFiller::for_each_run`] hands out the same pairs without
 //! merging those that touch (disjoint runs, for a caller that only stores pixels).
 //!
+//! Dense rows, without a sort. A row crossed by many edges that cross each other between
+//! rows would spend most of its time re-sorting. [`ActiveEdgeList::emit_dense`] reads the
+//! row from the list in any order instead: each edge adds its winding at column `q`
+//! (clamped to the clip) of a difference array over the columns the crossings span, and the
+//! prefix sum is the winding sum of the edges with `q <= x` at every column `x`, the same
+//! test on the same exact `q` as the sorted walk: O(n + width) per row. On such rows
+//! ([`ActiveEdgeList::advance`] with `keep_sorted` false) merges append, the step does not
+//! check the order, and an edge that leaves takes the list's last edge into its slot; the
+//! next sorted row sorts the list once. [`ActiveEdgeList::prefers_dense`] is the per-row
+//! cost estimate the sweep uses to choose.
+//!
 //! Invariants: pixel `(x, y)` is inside iff the fill rule holds for the winding sum of the
 //! covering edges with `q <= x`, i.e. `x_e <= 256·x`; spans are maximal, sorted by x,
 //! clipped to the clip rect; no state exceeds its lane (checked by the bounds above, and
@@ -699,9 +710,23 @@ impl<L: Lane> ActiveEdgeList<L> {
         // A successor has the winding of the edge it replaces (the edge table links only
         // those), so the NonZero boundaries change only when an edge leaves (or, below,
         // when the sort moves one).
-        if first_drop < n {
-            // Successors start at y + 1, so `last > y` keeps exactly the edges that stay;
-            // the slots before the first that leaves stay where they are.
+        if first_drop < n && !keep_sorted {
+            // Successors start at y + 1, so `last > y` keeps exactly the edges that stay.
+            // The next row is dense and needs no order: each slot that leaves takes the
+            // list's last edge (looked at again in that slot), so the leaving edges cost
+            // O(1) each instead of moving every edge after the first of them.
+            let (mut i, mut k) = (first_drop, n);
+            while i < k {
+                if sl.meta[i].last as i64 > y {
+                    i += 1;
+                } else {
+                    k -= 1;
+                    sl.move_slot(k, i);
+                }
+            }
+            self.shrink(k, n);
+        } else if first_drop < n {
+            // The slots before the first that leaves stay where they are.
             let mut k = first_drop;
             for i in first_drop + 1..n {
                 if sl.meta[i].last as i64 > y {

@@ -86,6 +86,10 @@ use crate::{geom::MAX_PIXELS, RasterError, Rect};
 /// sweep takes on the order of a second.
 pub const MAX_SWEEP_WORK: u64 = 1 << 26;
 
+/// Clips up to this many rows count [`CoverageRasterizer::band_work_bound`] on the 1/256
+/// grid of their rows (a `u32` per grid step: 16 MiB at the most) instead of sorting.
+const GRID_BOUND_MAX_ROWS: f64 = 16384.0;
+
 /// Polygons whose band-sweep bound ([`CoverageRasterizer::band_work_bound`]) is over this
 /// try the row path first ([`super::row_cover`]).
 const ROW_PATH_MIN_WORK: u64 = 1 << 21;
@@ -295,6 +299,8 @@ pub struct CoverageRasterizer {
     spare: Vec<FloatEdge>,
     /// The distinct event ys of [`CoverageRasterizer::band_work_bound`].
     ys: Vec<f64>,
+    /// Its count of event ys per 1/256 grid step, as a prefix sum.
+    grid: Vec<u32>,
     /// The horizontal edges strictly inside the clip's rows (for the row path).
     pub(super) flats: Vec<Flat>,
     /// The row path's buffers ([`super::row_cover`]).
@@ -354,6 +360,18 @@ impl CoverageRasterizer {
         if q <= quick {
             return q;
         }
+        // Every event y is a multiple of 1/256 (snapped vertices, the clip's rows offset by
+        // ½): when the grid of the clip's rows is not larger than a few steps per edge
+        // (and not too tall), the distinct ones are counted on it, O(n + 256·rows) with no
+        // sort, to the same value.
+        if hf <= GRID_BOUND_MAX_ROWS && hf * SUBPIXEL as f64 <= 16.0 * n as f64 {
+            return self.band_work_bound_on_grid(hf);
+        }
+        self.band_work_bound_sorted(hf)
+    }
+
+    /// [`CoverageRasterizer::band_work_bound`]'s count over the distinct event ys, sorted.
+    fn band_work_bound_sorted(&mut self, hf: f64) -> u64 {
         // The non-integer event ys inside the clip's rows, sorted and distinct (the
         // integer ones are row boundaries, counted apart).
         let ys = &mut self.ys;
@@ -372,6 +390,41 @@ impl CoverageRasterizer {
             let (lo, hi) = (e.y0.max(0.0), e.y1.min(hf));
             let inner = ys.partition_point(|&y| y < hi) - ys.partition_point(|&y| y <= lo);
             // Integers strictly inside (lo, hi).
+            let rows = (hi.ceil() - lo.floor() - 1.0).max(0.0) as u64;
+            work += inner as u64 + rows + 1;
+        }
+        work
+    }
+
+    /// [`CoverageRasterizer::band_work_bound`]'s count over the distinct event ys, with the
+    /// ys marked on the 1/256 grid of the clip's rows (`hf` at most
+    /// [`GRID_BOUND_MAX_ROWS`]) and counted by a prefix sum instead of sorted: for an edge
+    /// over `(lo, hi)` the distinct non-integer event ys strictly inside are
+    /// `count[256·hi] − count[256·lo + 1]`, `count[k]` those at grid index below `k`.
+    fn band_work_bound_on_grid(&mut self, hf: f64) -> u64 {
+        let cells = (hf * SUBPIXEL as f64) as usize + 1;
+        let count = &mut self.grid;
+        count.clear();
+        count.resize(cells + 1, 0);
+        for e in &self.edges {
+            for y in [e.y0, e.y1] {
+                if y > 0.0 && y < hf && y.fract() != 0.0 {
+                    // Exact: y is a multiple of 1/256 (see `sweep`).
+                    count[(y * SUBPIXEL as f64) as usize + 1] = 1;
+                }
+            }
+        }
+        for k in 1..count.len() {
+            count[k] += count[k - 1];
+        }
+        let mut work = 0u64;
+        for e in &self.edges {
+            let (lo, hi) = (e.y0.max(0.0), e.y1.min(hf));
+            let (l, h) = (
+                (lo * SUBPIXEL as f64) as usize,
+                (hi * SUBPIXEL as f64) as usize,
+            );
+            let inner = count[h].saturating_sub(count[(l + 1).min(h)]);
             let rows = (hi.ceil() - lo.floor() - 1.0).max(0.0) as u64;
             work += inner as u64 + rows + 1;
         }
@@ -918,6 +971,36 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
+
+    /// The band bound counted on the 1/256 grid equals the sorted count, on random edges
+    /// (ys on the grid, many shared, on row boundaries, reaching past the clip's rows).
+    #[test]
+    fn grid_band_bound_is_the_sorted_one() {
+        let mut rng = Pcg64::seed_from_u64(1024);
+        let mut r = CoverageRasterizer::new();
+        for case in 0..300 {
+            let hf = rng.gen_range(1..40) as f64;
+            let grid = |rng: &mut Pcg64| match rng.gen_range(0..3) {
+                0 => rng.gen_range(-3..44) as f64,
+                1 => rng.gen_range(-30..30) as f64 / 8.0 + hf / 2.0,
+                _ => rng.gen_range(-512..(44 * 256)) as f64 / 256.0,
+            };
+            r.edges.clear();
+            for _ in 0..rng.gen_range(1..200) {
+                let (a, b) = (grid(&mut rng), grid(&mut rng));
+                if a == b || a.max(b) <= 0.0 || a.min(b) >= hf {
+                    continue;
+                }
+                let (x0, x1) = (rng.gen_range(0.0..9.0), rng.gen_range(0.0..9.0));
+                r.edges.push(FloatEdge::new(x0, a.min(b), x1, a.max(b), 1));
+            }
+            assert_eq!(
+                r.band_work_bound_on_grid(hf),
+                r.band_work_bound_sorted(hf),
+                "case {case}"
+            );
+        }
+    }
 
     /// The libm-free snap is [`snap`]: on ties of every kind (±k/512 are exact halves of the
     /// 1/256 grid), random values at several scales, the range limits and non-finite input.

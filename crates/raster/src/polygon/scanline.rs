@@ -6,7 +6,10 @@
 //! edge list ([`super::active_edges`]), walk it left to right accumulating winding, emit the
 //! runs where the fill rule says "inside", and advance the list to the next scanline
 //! (edges whose last scanline this was give their slot to their successor or leave; every
-//! other edge takes one DDA step).
+//! other edge takes one DDA step). Each row is read either by the sorted walk or, where
+//! many edges cross it, by the dense prefix sums of [`super::active_edges`], chosen before
+//! the list is stepped to it by [`ActiveEdgeList::prefers_dense`], so that a dense row never
+//! pays for the sort; both give the row's pixels exactly.
 //!
 //! [`ScanlineFiller`] keeps the table, both lane widths of the list and its scratch buffers
 //! between fills, so that repeated fills allocate nothing once warm. It hands out maximal

@@ -6,6 +6,7 @@
 //!
 //! Big inputs (15 000-deep SVG nesting, 50 000 `<a>` in a `<title>`) are generated here.
 
+mod fills;
 mod harness;
 mod images;
 mod inputs;

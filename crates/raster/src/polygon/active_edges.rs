@@ -80,7 +80,9 @@
 //! ([`ActiveEdgeList::advance`] with `keep_sorted` false) merges append, the step does not
 //! check the order, and an edge that leaves takes the list's last edge into its slot; the
 //! next sorted row sorts the list once. [`ActiveEdgeList::prefers_dense`] is the per-row
-//! cost estimate the sweep uses to choose.
+//! cost estimate the sweep uses to choose; as it takes a dense row only where the crossings
+//! span at most `n·⌈log2 n⌉` columns, the difference array stays within a small multiple
+//! of the edges (and within the clip's width).
 //!
 //! Invariants: pixel `(x, y)` is inside iff the fill rule holds for the winding sum of the
 //! covering edges with `q <= x`, i.e. `x_e <= 256·x`; spans are maximal, sorted by x,

@@ -1,7 +1,8 @@
 //! Fills whose active edge lists hold tens of thousands of edges per scanline: a
 //! 100 000-point random polyline stroked with round joins (about 66 000 outline edges cross
 //! every row of its 512² canvas) draws with every antialiasing mode, writing its PNG; exact
-//! coverage passes its work limit and falls back to supersampling with a warning.
+//! coverage takes the row path (its overlapping pieces certify the stroke's interior) and
+//! needs no fallback to supersampling.
 
 use crate::harness::{only, put, run, scratch};
 use rand::{Rng, SeedableRng};
@@ -42,12 +43,9 @@ fn a_100k_point_round_stroke_draws_in_every_mode() {
         let dir = scratch(&format!("fill-round-stroke-{aa}"));
         put(&dir, "in.svg", &svg);
         let out = run(&dir, &["draw", "in.svg", "-o", "out.png", "--aa", aa]);
-        if aa == "exact" {
-            out.ok_with_warning("drawn with 4x4 supersampling instead");
-        } else {
-            assert_eq!(out.code, Some(0), "{aa}: {}", out.stderr);
-            out.clean();
-        }
+        assert_eq!(out.code, Some(0), "{aa}: {}", out.stderr);
+        assert!(!out.stderr.contains("supersampling instead"), "{}", out.stderr);
+        out.clean();
         only(&dir, &["in.svg", "out.png"]);
         assert_png(&dir.join("out.png"));
     }

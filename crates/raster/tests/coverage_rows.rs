@@ -44,25 +44,13 @@ fn assert_oracle(got: &[f32], c: &[Vec<[f64; 2]>], rule: FillRule, clip: Rect, w
 /// pixel corners, centres and off-grid, under both rules, against slab integration.
 #[test]
 fn exhaustive_lattice_quads_match_slab_integration() {
-    let coords = [-0.5, 1.0, 2.75];
-    let pts: Vec<[f64; 2]> = coords
-        .iter()
-        .flat_map(|&x| coords.iter().map(move |&y| [x, y]))
-        .collect();
     let clip = Rect::new(-1, -1, 4, 4);
     let mut n = 0;
-    for a in 0..9 {
-        for b in 0..9 {
-            for c in 0..9 {
-                for d in 0..9 {
-                    let poly = vec![vec![pts[a], pts[b], pts[c], pts[d]]];
-                    for rule in [FillRule::NonZero, FillRule::EvenOdd] {
-                        let got = coverage(Some(true), &poly, rule, clip);
-                        assert_oracle(&got, &poly, rule, clip, "lattice quad");
-                        n += 1;
-                    }
-                }
-            }
+    for poly in fill_oracle::lattice_quads(&[-0.5, 1.0, 2.75]) {
+        for rule in [FillRule::NonZero, FillRule::EvenOdd] {
+            let got = coverage(Some(true), &poly, rule, clip);
+            assert_oracle(&got, &poly, rule, clip, "lattice quad");
+            n += 1;
         }
     }
     assert_eq!(n, 2 * 9usize.pow(4));

@@ -61,34 +61,6 @@ fn check_spans(c: &Contours, rule: FillRule, clip: Rect) {
     assert_spans_match_oracle(&dense, c, rule, clip);
 }
 
-/// The sample-point oracle of supersampling (as in `polygon_supersample.rs`): the polygon
-/// mapped by p ↦ n·p + (n−1)/2 sampled at the integer centres (n·x + i, n·y + j).
-fn supersample_oracle(c: &Contours, rule: FillRule, clip: Rect, n: i64) -> Vec<f32> {
-    let k = n as f64;
-    let scaled: Contours = c
-        .iter()
-        .map(|v| {
-            v.iter()
-                .map(|p| [p[0] * k + (k - 1.0) / 2.0, p[1] * k + (k - 1.0) / 2.0])
-                .collect()
-        })
-        .collect();
-    let sc = fill_oracle::snapped(&scaled);
-    let mut out = Vec::new();
-    for y in clip.y0 as i64..clip.y1 as i64 {
-        for x in clip.x0 as i64..clip.x1 as i64 {
-            let mut cnt = 0;
-            for j in 0..n {
-                for i in 0..n {
-                    cnt += fill_oracle::inside(&sc, rule, n * x + i, n * y + j) as u32;
-                }
-            }
-            out.push(cnt as f32 / (n * n) as f32);
-        }
-    }
-    out
-}
-
 /// Supersampled masks by both paths (and the chosen one) bit for bit equal; with
 /// `oracle`, also equal to the sample-point oracle.
 #[track_caller]
@@ -106,7 +78,7 @@ fn check_supersample(c: &Contours, rule: FillRule, clip: Rect, n: u8, oracle: bo
     if oracle {
         assert_eq!(
             dense,
-            supersample_oracle(c, rule, clip, n as i64),
+            fill_oracle::supersampled(c, rule, clip, n as i64),
             "oracle, n={n} {rule:?}: {c:?}"
         );
     }
@@ -147,25 +119,13 @@ fn exhaustive_lattice_triangles() {
 /// lattice of pixel centres and pixel edges; spans and n = 2 masks.
 #[test]
 fn exhaustive_lattice_quads() {
-    let coords = [0.0, 1.5, 3.0];
-    let pts: Vec<[f64; 2]> = coords
-        .iter()
-        .flat_map(|&x| coords.iter().map(move |&y| [x, y]))
-        .collect();
     let clip = Rect::new(-1, -1, 4, 4);
     let mut n = 0;
-    for a in &pts {
-        for b in &pts {
-            for c in &pts {
-                for d in &pts {
-                    let poly = vec![vec![*a, *b, *c, *d]];
-                    for rule in RULES {
-                        check_spans(&poly, rule, clip);
-                        check_supersample(&poly, rule, clip, 2, true);
-                        n += 1;
-                    }
-                }
-            }
+    for poly in fill_oracle::lattice_quads(&[0.0, 1.5, 3.0]) {
+        for rule in RULES {
+            check_spans(&poly, rule, clip);
+            check_supersample(&poly, rule, clip, 2, true);
+            n += 1;
         }
     }
     assert_eq!(n, 2 * 9usize.pow(4));

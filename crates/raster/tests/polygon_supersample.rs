@@ -7,36 +7,6 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use scanray_raster::{polygon_mask, polygon_supersample, Antialias, FillRule, Rect};
 
-/// The oracle at sample (i, j) of pixel (x, y): the polygon mapped by p ↦ n·p + (n−1)/2
-/// sampled at the integer centre (n·x + i, n·y + j).
-fn oracle(c: &[Vec<[f64; 2]>], rule: FillRule, clip: Rect, n: i64) -> Vec<f32> {
-    let k = n as f64;
-    let scaled: Vec<Vec<[f64; 2]>> = c
-        .iter()
-        .map(|v| {
-            v.iter()
-                .map(|p| [p[0] * k + (k - 1.0) / 2.0, p[1] * k + (k - 1.0) / 2.0])
-                .collect()
-        })
-        .collect();
-    let sc = fill_oracle::snapped(&scaled);
-    let mut out = Vec::new();
-    for y in clip.y0 as i64..clip.y1 as i64 {
-        for x in clip.x0 as i64..clip.x1 as i64 {
-            let mut cnt = 0;
-            for j in 0..n {
-                for i in 0..n {
-                    if fill_oracle::inside(&sc, rule, n * x + i, n * y + j) {
-                        cnt += 1;
-                    }
-                }
-            }
-            out.push(cnt as f32 / (n * n) as f32);
-        }
-    }
-    out
-}
-
 #[test]
 fn supersample_counts_match_oracle() {
     let mut rng = Pcg64::seed_from_u64(51);
@@ -54,7 +24,7 @@ fn supersample_counts_match_oracle() {
             let got = polygon_supersample(&c, rule, clip, n).unwrap();
             assert_eq!(
                 got,
-                oracle(&c, rule, clip, n as i64),
+                fill_oracle::supersampled(&c, rule, clip, n as i64),
                 "n={n} {rule:?} {c:?}"
             );
         }

@@ -99,6 +99,56 @@ pub fn inside(sc: &[Vec<(i64, i64)>], rule: FillRule, x: i64, y: i64) -> bool {
     }
 }
 
+/// Every quadrilateral (simple, bow-tie or degenerate) with its corners on the lattice
+/// `coords × coords`, in every order: `coords.len()^8` polygons.
+pub fn lattice_quads(coords: &[f64]) -> Vec<Vec<Vec<[f64; 2]>>> {
+    let pts: Vec<[f64; 2]> = coords
+        .iter()
+        .flat_map(|&x| coords.iter().map(move |&y| [x, y]))
+        .collect();
+    let mut out = Vec::with_capacity(pts.len().pow(4));
+    for a in &pts {
+        for b in &pts {
+            for c in &pts {
+                for d in &pts {
+                    out.push(vec![vec![*a, *b, *c, *d]]);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Supersampling's oracle: the fraction of pixel (x, y)'s n×n samples inside the polygon,
+/// for every pixel of `clip`, row-major. Sample (i, j) is the polygon mapped by
+/// p ↦ n·p + (n−1)/2 tested at the integer point (n·x + i, n·y + j).
+#[allow(dead_code)]
+pub fn supersampled(c: &[Vec<[f64; 2]>], rule: FillRule, clip: Rect, n: i64) -> Vec<f32> {
+    let k = n as f64;
+    let scaled: Vec<Vec<[f64; 2]>> = c
+        .iter()
+        .map(|v| {
+            v.iter()
+                .map(|p| [p[0] * k + (k - 1.0) / 2.0, p[1] * k + (k - 1.0) / 2.0])
+                .collect()
+        })
+        .collect();
+    let sc = snapped(&scaled);
+    let mut out = Vec::new();
+    for y in clip.y0 as i64..clip.y1 as i64 {
+        for x in clip.x0 as i64..clip.x1 as i64 {
+            let mut cnt = 0u32;
+            for j in 0..n {
+                for i in 0..n {
+                    cnt += inside(&sc, rule, n * x + i, n * y + j) as u32;
+                }
+            }
+            out.push(cnt as f32 / (n * n) as f32);
+        }
+    }
+    out
+}
+
 /// The oracle's inside mask over `clip`, row-major.
 pub fn oracle_mask(contours: &[Vec<[f64; 2]>], rule: FillRule, clip: Rect) -> Vec<bool> {
     let sc = snapped(contours);

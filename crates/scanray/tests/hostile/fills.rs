@@ -44,7 +44,11 @@ fn a_100k_point_round_stroke_draws_in_every_mode() {
         put(&dir, "in.svg", &svg);
         let out = run(&dir, &["draw", "in.svg", "-o", "out.png", "--aa", aa]);
         assert_eq!(out.code, Some(0), "{aa}: {}", out.stderr);
-        assert!(!out.stderr.contains("supersampling instead"), "{}", out.stderr);
+        assert!(
+            !out.stderr.contains("supersampling instead"),
+            "{}",
+            out.stderr
+        );
         out.clean();
         only(&dir, &["in.svg", "out.png"]);
         assert_png(&dir.join("out.png"));

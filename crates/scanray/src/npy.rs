@@ -52,8 +52,12 @@ pub struct NpyHeader {
 }
 
 impl NpyHeader {
-    /// The number of elements the shape implies, if it fits in `u64`.
+    /// The number of elements the shape implies, if it fits in `u64` (0 whenever a
+    /// dimension is 0, however large the others).
     pub fn elements(&self) -> Option<u64> {
+        if self.shape.contains(&0) {
+            return Some(0);
+        }
         self.shape.iter().try_fold(1u64, |a, &d| a.checked_mul(d))
     }
 
@@ -382,6 +386,22 @@ mod tests {
         assert!(e.contains("'<i4'"), "{e}");
         assert!(parse_npy(b"\x93NUMPY\x01\x00\xff").is_err());
         assert!(parse_npy(b"").is_err());
+    }
+
+    #[test]
+    fn a_zero_dimension_means_no_elements_however_large_the_others() {
+        // Found by fuzzing: the product of the dimensions before the 0 overflows u64.
+        let shape = vec![999_999_999_999u64, 100_000_000_000_010, 0, 600_000, 6];
+        let h = npy_header("<f4", &shape);
+        let a = parse_npy(&h).unwrap();
+        assert_eq!(a.header.elements(), Some(0));
+        assert!(a.values.is_empty());
+        assert_eq!(a.header.file_bytes(), h.len() as u128);
+        let big = NpyHeader {
+            shape: vec![u64::MAX, 2],
+            ..a.header.clone()
+        };
+        assert_eq!(big.elements(), None);
     }
 
     #[test]
